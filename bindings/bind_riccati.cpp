@@ -1,0 +1,62 @@
+// Riccati, LQR and Kalman bindings. No logic: conversions and the GIL only.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "minimax_track/kalman.hpp"
+#include "minimax_track/lqr.hpp"
+#include "registry.hpp"
+
+namespace py = pybind11;
+using mt::Mat;
+using release = py::call_guard<py::gil_scoped_release>;
+
+static mt_bind::Register reg([](py::module_& m) {
+  py::class_<mt::DareOptions>(m, "DareOptions")
+      .def(py::init<>())
+      .def_readwrite("max_iter", &mt::DareOptions::max_iter)
+      .def_readwrite("tol", &mt::DareOptions::tol)
+      .def_readwrite("residual_tol", &mt::DareOptions::residual_tol)
+      .def_readwrite("breakdown_cond", &mt::DareOptions::breakdown_cond)
+      .def_readwrite("require_stabilizing", &mt::DareOptions::require_stabilizing);
+
+  py::class_<mt::DareResult>(m, "DareResult")
+      .def_readonly("X", &mt::DareResult::X)
+      .def_readonly("iterations", &mt::DareResult::iterations)
+      .def_readonly("residual", &mt::DareResult::residual)
+      .def_readonly("condition", &mt::DareResult::condition)
+      .def_readonly("closed_loop_radius", &mt::DareResult::closed_loop_radius);
+
+  py::class_<mt::LqrResult>(m, "LqrResult")
+      .def_readonly("K", &mt::LqrResult::K)
+      .def_readonly("S", &mt::LqrResult::S)
+      .def_readonly("E", &mt::LqrResult::E)
+      .def_readonly("dare", &mt::LqrResult::dare);
+
+  py::class_<mt::KalmanResult>(m, "KalmanResult")
+      .def_readonly("L", &mt::KalmanResult::L)
+      .def_readonly("Lf", &mt::KalmanResult::Lf)
+      .def_readonly("P", &mt::KalmanResult::P)
+      .def_readonly("E", &mt::KalmanResult::E)
+      .def_readonly("iterations", &mt::KalmanResult::iterations)
+      .def_readonly("residual", &mt::KalmanResult::residual)
+      .def_readonly("limiting", &mt::KalmanResult::limiting);
+
+  py::class_<mt::MarginalMode>(m, "MarginalMode")
+      .def_readonly("eigenvalue", &mt::MarginalMode::eigenvalue)
+      .def_readonly("kind", &mt::MarginalMode::kind)
+      .def_readonly("direction", &mt::MarginalMode::direction);
+
+  m.def("solve_dare", &mt::solve_dare, py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
+        py::arg("S"), py::arg("options"), release());
+  m.def("solve_dare_sda", &mt::solve_dare_sda, py::arg("A"), py::arg("G"), py::arg("H"),
+        py::arg("options"), release());
+  m.def("dlqr", &mt::dlqr, py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("N"),
+        py::arg("options"), release());
+  m.def("dlqe", &mt::dlqe, py::arg("A"), py::arg("G"), py::arg("C"), py::arg("QN"), py::arg("RN"),
+        py::arg("options"), release());
+  m.def("dlqe_limiting", &mt::dlqe_limiting, py::arg("A"), py::arg("Qp"), py::arg("C"),
+        py::arg("RN"), py::arg("gain_tol"), py::arg("options"), release());
+  m.def("filter_marginal_modes", &mt::filter_marginal_modes, py::arg("A"), py::arg("C"),
+        py::arg("Qp"), py::arg("circle_tol"), py::arg("rtol"), release());
+});

@@ -1,0 +1,36 @@
+// Small dense linear-algebra helpers shared by the synthesis steps.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace mt {
+
+using Mat = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
+
+/// Spectral radius max |eig(A)|. A must be square.
+double spectral_radius(const Mat& A);
+
+/// Singular values, largest first.
+Vec singular_values(const Mat& A);
+
+/// 2-norm condition number sigma_max / sigma_min (Inf when singular or empty).
+double condition_number(const Mat& A);
+
+/// Numerical rank: singular values above rtol * sigma_max.
+int numerical_rank(const Mat& A, double rtol);
+
+/// Moore-Penrose pseudo-inverse by SVD; singular values below rtol * sigma_max are
+/// treated as zero.
+Mat pinv(const Mat& A, double rtol = 1e-12);
+
+/// Relative distance from symmetry ||A - A'||_F / max(||A||_F, tiny).
+double asymmetry(const Mat& A);
+
+/// Smallest eigenvalue of the symmetric part of A, divided by max(||A||_2, tiny).
+double min_eig_relative(const Mat& A);
+
+/// Maximum absolute entry, and whether every entry is finite.
+bool all_finite(const Mat& A);
+
+}  // namespace mt

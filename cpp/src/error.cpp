@@ -1,0 +1,59 @@
+#include "minimax_track/error.hpp"
+
+#include <cstdio>
+
+namespace mt {
+
+const char* to_string(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kShape: return "wrong shape";
+    case ErrorCode::kNotFinite: return "not finite";
+    case ErrorCode::kNotSymmetric: return "not symmetric";
+    case ErrorCode::kNotDefinite: return "not definite";
+    case ErrorCode::kAssumption: return "assumption violated";
+    case ErrorCode::kInvalidOption: return "invalid option";
+    case ErrorCode::kNoConvergence: return "no convergence";
+    case ErrorCode::kBreakdown: return "breakdown";
+    case ErrorCode::kNotVerified: return "not verified";
+    case ErrorCode::kInfeasible: return "infeasible";
+  }
+  return "unknown error";
+}
+
+const char* code_name(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kShape: return "shape";
+    case ErrorCode::kNotFinite: return "not_finite";
+    case ErrorCode::kNotSymmetric: return "not_symmetric";
+    case ErrorCode::kNotDefinite: return "not_definite";
+    case ErrorCode::kAssumption: return "assumption";
+    case ErrorCode::kInvalidOption: return "invalid_option";
+    case ErrorCode::kNoConvergence: return "no_convergence";
+    case ErrorCode::kBreakdown: return "breakdown";
+    case ErrorCode::kNotVerified: return "not_verified";
+    case ErrorCode::kInfeasible: return "infeasible";
+  }
+  return "error";
+}
+
+bool is_input_error(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kShape:
+    case ErrorCode::kNotFinite:
+    case ErrorCode::kNotSymmetric:
+    case ErrorCode::kNotDefinite:
+    case ErrorCode::kAssumption:
+    case ErrorCode::kInvalidOption:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::string fmt(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", value);
+  return buf;
+}
+
+}  // namespace mt

@@ -1,0 +1,48 @@
+"""Exceptions raised by minimax_track.
+
+Every failure of the C++ core arrives as a subclass of :class:`DesignError`:
+
+* :class:`InputError` (also a ``ValueError``): wrong shapes, NaN/Inf, weights that are not
+  symmetric or not definite, a violated assumption of the paper, an invalid option.
+* :class:`NumericalError` (also a ``numpy.linalg.LinAlgError``): a solver that did not
+  converge, broke down, or whose result failed verification.
+* :class:`InfeasibleError` (a :class:`NumericalError`): no feasible gamma in the search range.
+
+The message names the condition and the measured value; ``code`` is the core's error code.
+"""
+
+import numpy as np
+
+
+class DesignError(Exception):
+    """Base class of every error of minimax_track."""
+
+    code = "error"
+
+
+class InputError(DesignError, ValueError):
+    """Bad input: shape, finiteness, symmetry, definiteness, a paper assumption, an option."""
+
+
+class NumericalError(DesignError, np.linalg.LinAlgError):
+    """A numerical computation failed: no convergence, breakdown, failed verification."""
+
+
+class InfeasibleError(NumericalError):
+    """No feasible gamma was found."""
+
+
+_INPUT_CODES = {"shape", "not_finite", "not_symmetric", "not_definite", "assumption", "invalid_option"}
+
+
+def _make(code, message):
+    """Build the exception for a core error code (called by the bindings)."""
+    if code == "infeasible":
+        cls = InfeasibleError
+    elif code in _INPUT_CODES:
+        cls = InputError
+    else:
+        cls = NumericalError
+    exc = cls(message)
+    exc.code = code
+    return exc
