@@ -12,10 +12,11 @@ std::string dims(long r, long c) { return std::to_string(r) + " x " + std::to_st
 
 void check_shape(const Mat& A, const std::string& name, long rows, long cols) {
   if ((rows >= 0 && A.rows() != rows) || (cols >= 0 && A.cols() != cols)) {
-    throw Error(ErrorCode::kShape,
-                name + " must be " + (rows >= 0 ? std::to_string(rows) : std::string("any")) +
-                    " x " + (cols >= 0 ? std::to_string(cols) : std::string("any")) +
-                    ", got " + dims(A.rows(), A.cols()));
+    std::string want;
+    if (rows >= 0 && cols >= 0) want = "be " + dims(rows, cols);
+    else if (rows >= 0) want = "have " + std::to_string(rows) + " rows";
+    else want = "have " + std::to_string(cols) + " columns";
+    throw Error(ErrorCode::kShape, name + " must " + want + ", got " + dims(A.rows(), A.cols()));
   }
 }
 
