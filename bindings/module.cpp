@@ -1,6 +1,8 @@
 // The minimax_track._core extension: C++ errors become minimax_track.errors exceptions.
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+
 #include "minimax_track/error.hpp"
 #include "registry.hpp"
 
@@ -17,5 +19,8 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(exc.ptr())), exc.ptr());
     }
   });
-  for (auto& bind : mt_bind::binders()) bind(m);
+  auto& list = mt_bind::binders();
+  std::stable_sort(list.begin(), list.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& entry : list) entry.second(m);
 }
