@@ -4,13 +4,12 @@
 #include <cmath>
 
 #include "minimax_track/error.hpp"
+#include "minimax_track/modes.hpp"
 #include "minimax_track/validate.hpp"
 
 namespace mt {
 
 namespace {
-
-using CMat = Eigen::MatrixXcd;
 
 void check_filter_inputs(const Mat& A, const Mat& C, const Mat& RN) {
   check_square(A, "A");
@@ -28,59 +27,18 @@ Mat filter_gain(const Mat& P, const Mat& C, const Mat& RN) {
   return S.ldlt().solve(PCt.transpose()).transpose();
 }
 
-// Null vectors of a complex matrix: right singular vectors with sigma <= tol.
-std::vector<Eigen::VectorXcd> null_vectors(const CMat& M, double tol) {
-  Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
-  std::vector<Eigen::VectorXcd> out;
-  const auto& s = svd.singularValues();
-  for (long i = 0; i < M.cols(); ++i) {
-    double si = i < s.size() ? s(i) : 0.0;
-    if (si <= tol) out.push_back(svd.matrixV().col(i));
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<MarginalMode> filter_marginal_modes(const Mat& A, const Mat& C, const Mat& Qp,
                                                 double circle_tol, double rtol) {
-  const long n = A.rows();
   std::vector<MarginalMode> modes;
-  if (n == 0) return modes;
-  Eigen::VectorXcd ev = Eigen::EigenSolver<Mat>(A, false).eigenvalues();
-  // Cluster eigenvalues (a Jordan block of size k spreads its eigenvalue by eps^(1/k));
-  // the PBH test is done at the cluster mean, which is accurate.
-  std::vector<bool> used(n, false);
-  const double scale = std::max({1.0, A.norm(), C.size() ? C.norm() : 0.0});
-  const double qn = Qp.norm();
-  for (long i = 0; i < n; ++i) {
-    if (used[i]) continue;
-    std::complex<double> sum = 0.0;
-    long cnt = 0;
-    for (long j = i; j < n; ++j) {
-      if (!used[j] && std::abs(ev(j) - ev(i)) <= 1e-3 * std::max(1.0, std::abs(ev(i)))) {
-        used[j] = true;
-        sum += ev(j);
-        ++cnt;
-      }
-    }
-    std::complex<double> mu = sum / double(cnt);
-    if (std::abs(mu.imag()) < 1e-9) mu = mu.real();
-    if (mu.imag() < 0.0) continue;  // reported with its conjugate
-    if (std::abs(mu) < 1.0 - circle_tol) continue;
-    CMat lam = mu * CMat::Identity(n, n) - A.cast<std::complex<double>>();
-    CMat obs(n + C.rows(), n);
-    obs << lam, C.cast<std::complex<double>>();
-    for (const auto& v : null_vectors(obs, rtol * scale))
-      modes.push_back({mu, "undetectable", v.cwiseAbs()});
-    if (std::abs(std::abs(mu) - 1.0) <= circle_tol) {
-      CMat exc(2 * n, n);
-      Mat Qs = qn > 0 ? Mat(Qp / qn) : Mat::Zero(n, n);
-      exc << lam.adjoint(), Qs.cast<std::complex<double>>();
-      for (const auto& w : null_vectors(exc, rtol * scale))
-        modes.push_back({mu, "unexcited", w.cwiseAbs()});
-    }
-  }
+  // Undetectable from C: unreachable modes of (A', C').
+  for (const auto& md : unreachable_modes(A.transpose(), C.transpose(), 1.0 - circle_tol, rtol))
+    modes.push_back({md.eigenvalue, "undetectable", md.direction});
+  // Not excited by the process noise, on the unit circle: unreachable modes of (A, Qp).
+  for (const auto& md : unreachable_modes(A, Qp, 1.0 - circle_tol, rtol))
+    if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle_tol)
+      modes.push_back({md.eigenvalue, "unexcited", md.direction});
   return modes;
 }
 

@@ -10,12 +10,13 @@ if _os.environ.get("MINIMAX_TRACK_CORE_DIR"):
     __path__.insert(0, _os.environ["MINIMAX_TRACK_CORE_DIR"])
 
 from .errors import DesignError, InfeasibleError, InputError, NumericalError  # noqa: E402
+from .design import Design, Weights, design  # noqa: E402
 from .plant import Plant  # noqa: E402
 from .riccati import dare, dlqe, dlqe_filter, dlqr, solve_dare  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Plant", "DesignError", "InputError", "NumericalError", "InfeasibleError",
+    "Plant", "Weights", "Design", "design", "DesignError", "InputError", "NumericalError", "InfeasibleError",
     "dare", "solve_dare", "dlqr", "dlqe", "dlqe_filter",
 ]

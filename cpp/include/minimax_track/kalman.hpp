@@ -30,12 +30,13 @@ struct KalmanResult {
 struct MarginalMode {
   std::complex<double> eigenvalue;
   std::string kind;       ///< "undetectable" (C does not see it) or "unexcited" (noise does not reach it)
-  Vec direction;          ///< |entries| of a unit vector spanning the mode (state or left direction)
+  Vec direction;          ///< |entries| of a unit vector: the state direction (undetectable) or
+                          ///< the left eigenvector the noise misses (unexcited)
 };
 
-/// Modes with |lambda| >= 1 - circle_tol that are undetectable from C, or on the unit
-/// circle and not reached by the process noise covariance Qp (PBH tests at cluster means,
-/// rank tolerance rtol relative to the largest singular value).
+/// Modes with |lambda| >= 1 - circle_tol that are undetectable from C, and modes on the
+/// unit circle not reached by the process noise covariance Qp (PBH tests, modes.hpp).
+/// Either kind leaves the filter Riccati equation without a stabilising solution.
 std::vector<MarginalMode> filter_marginal_modes(const Mat& A, const Mat& C, const Mat& Qp,
                                                 double circle_tol = 1e-6, double rtol = 1e-8);
 

@@ -1,0 +1,345 @@
+#include "minimax_track/design.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "minimax_track/error.hpp"
+#include "minimax_track/gamma_search.hpp"
+#include "minimax_track/lqr.hpp"
+#include "minimax_track/modes.hpp"
+#if __has_include("minimax_track/place.hpp")
+#include "minimax_track/place.hpp"
+#define MT_HAVE_PLACE 1
+#endif
+
+namespace mt {
+
+const Check& Design::check(const std::string& name) const {
+  for (const auto& c : report)
+    if (c.name == name) return c;
+  throw Error(ErrorCode::kInvalidOption, "no report check named '" + name + "'");
+}
+
+namespace {
+
+void add(Design& D, const std::string& name, double value, double limit, bool ok,
+         const std::string& description) {
+  D.report.push_back({name, value, limit, ok, description});
+}
+
+// Relative residual ||X - Y|| / max(||Y||, 1).
+double rel(const Mat& X, const Mat& Y) { return (X - Y).norm() / std::max(Y.norm(), 1.0); }
+
+void validate_weights(const Plant& pl, const Weights& w, const Tolerances& tol) {
+  check_shape(w.Ru, "Ru", pl.m(), pl.m());
+  check_pd(w.Ru, "Ru", tol);
+  check_shape(w.Rd, "Rd", 2 * pl.nd(), 2 * pl.nd());
+  check_pd(w.Rd, "Rd", tol);
+  check_shape(w.Q2, "Q2", pl.r(), pl.r());
+  check_psd(w.Q2, "Q2", tol);
+  check_shape(w.Qw, "Qw", pl.nd(), pl.nd());
+  check_psd(w.Qw, "Qw", tol);
+  check_shape(w.Qv, "Qv", pl.nv(), pl.nv());
+  check_psd(w.Qv, "Qv", tol);
+  if (w.Qx.size() != 0) {
+    check_shape(w.Qx, "Qx", pl.n(), pl.n());
+    check_psd(w.Qx, "Qx", tol);
+  }
+  Mat Rv = pl.V * w.Qv * pl.V.transpose();
+  double e = min_eig_relative(Rv);
+  if (!(e > tol.definite))
+    throw Error(ErrorCode::kNotDefinite,
+                "V Qv V' (measurement noise covariance) must be positive definite so that every "
+                "output is noisy: lambda_min/|lambda|_max = " + fmt(e));
+}
+
+void check_rank(const Mat& X, long want, const std::string& what, const Tolerances& tol,
+                Design& D, const std::string& name) {
+  Vec s = singular_values(X);
+  double ratio = s.size() ? s(s.size() - 1) / std::max(s(0), 1e-300) : 0.0;
+  long rank = numerical_rank(X, tol.rank);
+  add(D, name, double(rank), double(want), rank == want,
+      what + " (smallest/largest singular value " + fmt(ratio) + ")");
+  if (rank != want)
+    throw Error(ErrorCode::kAssumption, what + " is violated: rank " + std::to_string(rank) +
+                                            " < " + std::to_string(want) +
+                                            " (smallest/largest singular value " + fmt(ratio) +
+                                            ", tolerance " + fmt(tol.rank) + ")");
+}
+
+std::string describe_modes(const std::vector<Mode>& modes, const std::vector<std::string>& names) {
+  std::ostringstream os;
+  for (size_t i = 0; i < modes.size(); ++i) {
+    const auto& md = modes[i];
+    if (i) os << "; ";
+    os << "lambda = " << fmt(md.eigenvalue.real());
+    if (md.eigenvalue.imag() != 0.0) os << (md.eigenvalue.imag() > 0 ? "+" : "") << fmt(md.eigenvalue.imag()) << "i";
+    os << " along";
+    int shown = 0;
+    for (long j = 0; j < md.direction.size(); ++j)
+      if (md.direction(j) > 0.1 && shown < 4) {
+        os << " " << (j < long(names.size()) ? names[j] : "x" + std::to_string(j));
+        ++shown;
+      }
+  }
+  return os.str();
+}
+
+std::string describe_marginal(const std::vector<MarginalMode>& modes,
+                              const std::vector<std::string>& names) {
+  std::ostringstream os;
+  for (const char* kind : {"undetectable", "unexcited"}) {
+    std::vector<Mode> sel;
+    for (const auto& md : modes)
+      if (md.kind == kind) sel.push_back({md.eigenvalue, md.direction});
+    if (sel.empty()) continue;
+    if (os.tellp() > 0) os << "; ";
+    os << sel.size() << " " << kind << " (" << describe_modes(sel, names) << ")";
+  }
+  return os.str();
+}
+
+// Step 1: K1 with phi = A - B K1 stable.
+Mat step1_feedback(const Plant& pl, const DesignOptions& opt, Design& D) {
+  const long n = pl.n(), m = pl.m();
+  switch (opt.feedback) {
+    case FeedbackMethod::kLqr: {
+      Mat Q1 = opt.Q1.size() ? opt.Q1 : Mat::Identity(n, n);
+      Mat R1 = opt.R1.size() ? opt.R1 : Mat::Identity(m, m);
+      LqrResult lq = dlqr(pl.A, pl.B, Q1, R1, Mat(), opt.dare);
+      add(D, "K1_dare_residual", lq.dare.residual, opt.dare.residual_tol, true,
+          "relative residual of the step-1 LQR Riccati equation");
+      return lq.K;
+    }
+    case FeedbackMethod::kPoles:
+#ifdef MT_HAVE_PLACE
+      return place(pl.A, pl.B, opt.poles);
+#else
+      throw Error(ErrorCode::kInvalidOption, "pole placement is not built");
+#endif
+    case FeedbackMethod::kGiven:
+      check_shape(opt.K1, "K1", m, n);
+      check_finite(opt.K1, "K1");
+      return opt.K1;
+  }
+  throw Error(ErrorCode::kInvalidOption, "unknown feedback method");
+}
+
+// Step 2: augmented Kalman filter on [x; d].
+void step2_filter(const Plant& pl, const Weights& w, const DesignOptions& opt, Design& D) {
+  const long n = pl.n(), nd = pl.nd(), na = n + nd;
+  auto augmented = [&](const Mat& Ax) {
+    Mat Aa = Mat::Zero(na, na);
+    Aa.topLeftCorner(n, n) = Ax;
+    Aa.topRightCorner(n, nd) = pl.G;
+    Aa.bottomRightCorner(nd, nd).setIdentity();
+    return Aa;
+  };
+  Mat Aa = augmented(pl.A);
+  Mat Adesign = opt.estimator == EstimatorModel::kPlant ? Aa : augmented(D.phi);
+  Mat Ca(pl.p(), na);
+  Ca << pl.C, pl.H;
+  Mat Qp = Mat::Zero(na, na);
+  if (w.Qx.size()) Qp.topLeftCorner(n, n) = w.Qx;
+  Qp.bottomRightCorner(nd, nd) = w.Qw;
+  Mat RN = pl.V * w.Qv * pl.V.transpose();
+  RN = 0.5 * (RN + RN.transpose()).eval();
+
+  D.marginal_modes = filter_marginal_modes(Adesign, Ca, Qp, opt.circle_tol, opt.tol.rank * 100);
+  std::vector<MarginalMode> outside;
+  for (const auto& md : D.marginal_modes)
+    if (md.kind == "undetectable" && std::abs(md.eigenvalue) > 1.0 + opt.circle_tol)
+      outside.push_back(md);
+  add(D, "filter_marginal_modes", double(D.marginal_modes.size()), 0.0,
+      D.marginal_modes.empty() || opt.marginal == MarginalPolicy::kAllow,
+      D.marginal_modes.empty() ? "no undetectable or unexcited modes on the unit circle"
+                               : describe_marginal(D.marginal_modes, D.augmented_names));
+  if (!outside.empty())
+    throw Error(ErrorCode::kAssumption,
+                "the augmented pair ([[A, G], [0, I]], [C, H]) is not detectable: " +
+                    describe_marginal(outside, D.augmented_names) +
+                    " outside the unit circle; no filter can track them");
+  KalmanResult kf;
+  if (D.marginal_modes.empty()) {
+    kf = dlqe(Adesign, Mat::Identity(na, na), Ca, Qp, RN, opt.dare);
+  } else if (opt.marginal == MarginalPolicy::kAllow) {
+    kf = dlqe_limiting(Adesign, Qp, Ca, RN, opt.filter_gain_tol, opt.dare);
+  } else {
+    throw Error(ErrorCode::kAssumption,
+                "the augmented filter has modes on the unit circle that it cannot estimate "
+                "(ERRATA E11): " + describe_marginal(D.marginal_modes, D.augmented_names) +
+                    ". Pass marginal='allow' to compute the limiting filter gain "
+                    "(those modes stay at |lambda| = 1 in the estimation error), or add "
+                    "measurements or process noise (Qx)");
+  }
+  D.L = kf.Lf;
+  D.Lp = Aa * kf.Lf;
+  D.Pf = kf.P;
+  D.filter_limiting = kf.limiting;
+  add(D, "filter_residual", kf.residual, opt.dare.residual_tol, true,
+      kf.limiting ? "relative change of the limiting filter gain over one more Riccati step "
+                    "(the covariance does not converge: ERRATA N2)"
+                  : "relative residual of the filter Riccati equation");
+  const Mat Ia = Mat::Identity(na, na);
+  double rho_real = spectral_radius(Aa * (Ia - kf.Lf * Ca));
+  double rho_design = spectral_radius(Adesign * (Ia - kf.Lf * Ca));
+  bool allow = opt.marginal == MarginalPolicy::kAllow && !D.marginal_modes.empty();
+  add(D, "estimator_radius", rho_real, 1.0,
+      rho_real < 1.0 || (allow && rho_real <= 1.0 + 1e-6),
+      "spectral radius of the real estimation-error dynamics [[A, G], [0, I]] (I - L [C H])");
+  add(D, "estimator_radius_designed", rho_design, 1.0, rho_design <= 1.0 + 1e-6,
+      "spectral radius of the error dynamics of the model the gain was designed on");
+}
+
+}  // namespace
+
+Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
+  pl.validate();
+  const Tolerances& tol = opt.tol;
+  validate_weights(pl, w, tol);
+  if (!(opt.gamma_tol > 0.0 && opt.gamma_tol < 1.0))
+    throw Error(ErrorCode::kInvalidOption, "gamma_tol must be in (0, 1), got " + fmt(opt.gamma_tol));
+  if (!(opt.gamma >= 0.0) || !std::isfinite(opt.gamma))
+    throw Error(ErrorCode::kInvalidOption, "gamma must be positive and finite, got " + fmt(opt.gamma));
+  const long n = pl.n(), m = pl.m(), r = pl.r();
+  Design D;
+  for (long i = 0; i < n; ++i) D.augmented_names.push_back(pl.state_name(i));
+  for (long i = 0; i < pl.nd(); ++i) D.augmented_names.push_back("d" + std::to_string(i));
+  const Mat In = Mat::Identity(n, n);
+
+  // Assumptions of the paper (E10).
+  check_rank(pl.G, pl.nd(), "G of full column rank", tol, D, "rank_G");
+  check_rank(pl.Cr, r, "rank Cr = r", tol, D, "rank_Cr");
+  auto unstab = unreachable_modes(pl.A, pl.B, 1.0 - opt.circle_tol, tol.rank * 100);
+  add(D, "uncontrollable_unstable_modes", double(unstab.size()), 0.0, unstab.empty(),
+      "modes of A with |lambda| >= 1 that B does not reach");
+  if (!unstab.empty())
+    throw Error(ErrorCode::kAssumption, "(A, B) is not stabilisable: " + std::to_string(unstab.size()) +
+                                            " unreachable mode(s) with |lambda| >= 1 (" +
+                                            describe_modes(unstab, D.augmented_names) + ")");
+
+  // Step 1.
+  D.K1 = step1_feedback(pl, opt, D);
+  D.phi = pl.A - pl.B * D.K1;
+  double rho_phi = spectral_radius(D.phi);
+  add(D, "phi_radius", rho_phi, 1.0, rho_phi < 1.0, "spectral radius of phi = A - B K1");
+  if (!(rho_phi < 1.0))
+    throw Error(ErrorCode::kAssumption, "K1 does not stabilise (A, B): spectral radius of "
+                                        "A - B K1 is " + fmt(rho_phi) + " >= 1");
+
+  // Step 2.
+  step2_filter(pl, w, opt, D);
+
+  // Step 3: least-squares cancellation.
+  D.Bplus = pinv(pl.B, tol.rank);
+  D.M3 = In - pl.B * D.Bplus;
+
+  // Step 4: steady state, F = Cr (I - phi)^-1 B.
+  Mat ImP = In - D.phi;
+  double c_imp = condition_number(ImP);
+  add(D, "cond_I_minus_phi", c_imp, tol.cond, c_imp < tol.cond, "condition number of I - phi");
+  if (!(c_imp < tol.cond))
+    throw Error(ErrorCode::kAssumption, "I - phi is singular: condition number " + fmt(c_imp));
+  Eigen::PartialPivLU<Mat> imp(ImP);
+  Mat ImP_B = imp.solve(pl.B), ImP_M3G = imp.solve(D.M3 * pl.G);
+  D.F = pl.Cr * ImP_B;
+  check_rank(D.F, r, "rank F = r (F = Cr (I - phi)^-1 B)", tol, D, "rank_F");
+  D.Fplus = pinv(D.F, tol.rank);
+
+  // Step 5: centred minimax tracker.
+  D.Bd.resize(n, 2 * pl.nd());
+  D.Bd << pl.G, -pl.B * D.Bplus * pl.G;
+  D.Q = pl.Cr.transpose() * w.Q2 * pl.Cr;
+  D.Hr = pl.Cr.transpose() * (pl.Cr * pl.Cr.transpose()).ldlt().solve(Mat::Identity(r, r));
+  if (opt.gamma > 0.0) {
+    GammaTrial t = evaluate_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt.gamma, opt, &D.P, &D.Kx2, &D.M);
+    D.gamma_log.push_back(t);
+    if (!t.feasible)
+      throw Error(ErrorCode::kInfeasible,
+                  "gamma = " + fmt(opt.gamma) + " is not feasible: condition '" + t.failed +
+                      "' failed (" + t.detail + ")");
+    D.gamma = opt.gamma;
+  } else {
+    GammaSearchResult gs = search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
+    D.gamma = gs.gamma;
+    D.P = gs.P;
+    D.Kx2 = gs.Kx2;
+    D.M = gs.M;
+    D.gamma_log = gs.log;
+  }
+  Mat IPM = In + D.P * D.M;
+  double c_ipm = condition_number(IPM);
+  add(D, "cond_I_plus_PM", c_ipm, tol.cond, c_ipm < tol.cond, "condition number of I + P M");
+  if (!(c_ipm < tol.cond))
+    throw Error(ErrorCode::kBreakdown, "I + P M is singular: condition number " + fmt(c_ipm));
+  D.M2 = IPM.partialPivLu().solve(In);
+  D.T = D.phi.transpose() * D.M2;
+  Mat Z(2 * n, 2 * n);
+  Z << In, -D.T, D.T, In - 2.0 * D.T;
+  double c_z = condition_number(Z);
+  add(D, "cond_Z", c_z, tol.cond, c_z < tol.cond, "condition number of Z in (15)");
+  if (!(c_z < tol.cond))
+    throw Error(ErrorCode::kAssumption, "Z of (15) is singular: condition number " + fmt(c_z));
+  Mat rhs = Mat::Zero(2 * n, r);
+  rhs.topRows(n) = D.Q * D.Hr;
+  Mat S = Z.partialPivLu().solve(rhs);
+  D.S1 = S.topRows(n);
+  D.S2 = S.bottomRows(n);
+  Eigen::LLT<Mat> Ru(w.Ru);
+  Mat BtM2 = pl.B.transpose() * D.M2;
+  D.KS1 = Ru.solve(BtM2 * D.S1);
+  D.KS2 = Ru.solve(BtM2 * D.S2);
+
+  // Step 6: the final law (17).
+  D.Kx = D.K1 + D.Kx2;
+  D.Kr = (D.Kx2 * ImP_B + Mat::Identity(m, m)) * D.Fplus;
+  D.Kd = D.Kx2 * ImP_M3G - D.Kx2 * ImP_B * D.Fplus * pl.Cr * ImP_M3G - D.Fplus * pl.Cr * ImP_M3G -
+         D.Bplus * pl.G;
+
+  // Verification of the results.
+  const double vt = 1e-8;
+  double mres = dare_residual(D.phi, D.M, D.Q, D.P);
+  add(D, "mdare_residual", mres, opt.dare.residual_tol, mres <= opt.dare.residual_tol,
+      "relative residual of the MDARE P = Q + phi' P (I + M P)^-1 phi");
+  double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
+  add(D, "game_radius", rho_game, 1.0, rho_game < 1.0,
+      "spectral radius of the game loop (I + M P)^-1 phi");
+  double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);
+  add(D, "phi2_radius", rho2, 1.0, rho2 < 1.0, "spectral radius of phi2 = phi - B Kx2");
+  Mat Hd = D.gamma * D.gamma * w.Rd - D.Bd.transpose() * D.P * D.Bd;
+  double hmin = min_eig_relative(Hd);
+  add(D, "hessian_min_eig", hmin, 0.0, hmin > 0.0,
+      "lambda_min/|lambda|_max of gamma^2 Rd - Bd' P Bd (disturbance player's Hessian)");
+  add(D, "P_min_eig", min_eig_relative(D.P), 0.0, min_eig_relative(D.P) > -1e-9,
+      "lambda_min/|lambda|_max of P");
+  // E9: (S1 - S2) = (I - T)^-1 Q Hr and -S2 = T (I - T)^-2 Q Hr, as residuals.
+  Mat ImT = In - D.T, QH = D.Q * D.Hr;
+  double e9a = rel(ImT * (D.S1 - D.S2), QH);
+  double e9b = rel(-ImT * ImT * D.S2, D.T * QH);
+  add(D, "e9_residual", std::max(e9a, e9b), vt, std::max(e9a, e9b) <= vt,
+      "residual of ERRATA E9's identities for S1, S2");
+  // Zero steady-state error with exact estimates: Cr (I - A + B Kx)^-1 B Kr = I and
+  // Cr (I - A + B Kx)^-1 (B Kd + G) = 0.
+  Mat Acl = In - pl.A + pl.B * D.Kx;
+  Eigen::PartialPivLU<Mat> acl(Acl);
+  double ssr = rel(pl.Cr * acl.solve(pl.B * D.Kr), Mat::Identity(r, r));
+  Mat Gss = pl.Cr * acl.solve(pl.B * D.Kd + pl.G);
+  double ssd = Gss.norm() / std::max((pl.Cr * acl.solve(pl.G)).norm(), 1e-300);
+  double sslim = 1e-6;
+  add(D, "steady_state_reference_gain", ssr, sslim, ssr <= sslim,
+      "||Cr (I - A + B Kx)^-1 B Kr - I|| (zero steady-state error for constant references)");
+  add(D, "steady_state_disturbance_gain", ssd, sslim, ssd <= sslim,
+      "||Cr (I - A + B Kx)^-1 (B Kd + G)|| / ||Cr (I - A + B Kx)^-1 G|| (constant disturbances)");
+  for (const auto& c : D.report) {
+    if (c.ok) continue;
+    if (c.name == "filter_marginal_modes" || c.name == "estimator_radius" ||
+        c.name == "estimator_radius_designed")
+      continue;  // reported, the user chose the estimator (E8, E11)
+    throw Error(ErrorCode::kNotVerified, "design failed verification: " + c.name + " = " +
+                                             fmt(c.value) + " (limit " + fmt(c.limit) + "): " +
+                                             c.description);
+  }
+  return D;
+}
+
+}  // namespace mt

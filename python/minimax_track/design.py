@@ -1,0 +1,250 @@
+"""The six-step minimax tracking design: ``design(plant, weights, ...) -> Design``."""
+
+import numpy as np
+
+from . import _core
+from ._convert import as_matrix
+from .errors import InputError
+
+_MATRICES = ("K1", "phi", "L", "Lp", "Bplus", "M3", "F", "Fplus", "Bd", "Q", "Hr", "M", "P",
+             "M2", "T", "S1", "S2", "Kx2", "KS1", "KS2", "Kx", "Kr", "Kd")
+
+
+class Weights:
+    """Design weights of the paper.
+
+    Parameters
+    ----------
+    Ru : (m, m) array_like, symmetric positive definite
+        Input weight of the minimax tracker.
+    Rd : (2 nd, 2 nd) array_like, symmetric positive definite
+        Weight of the centred disturbance ``[dd; ddhat]`` (the paper's 6 x 6 ``Rd``).
+    Q2 : (r, r) array_like, symmetric positive semidefinite
+        Tracking-error weight, ``Q = Cr' Q2 Cr``.
+    Qw : (nd, nd) array_like, symmetric positive semidefinite
+        Covariance of ``w``, which drives the disturbance random walk of the filter.
+    Qv : (nv, nv) array_like, symmetric positive semidefinite
+        Covariance of ``v``; ``V Qv V'`` must be positive definite.
+    Qx : (n, n) array_like, optional
+        Extra state process noise for the filter (not in the paper; default zero).
+    """
+
+    def __init__(self, Ru, Rd, Q2, Qw, Qv, Qx=None):
+        self.Ru, self.Rd, self.Q2 = (as_matrix(Ru, "Ru"), as_matrix(Rd, "Rd"), as_matrix(Q2, "Q2"))
+        self.Qw, self.Qv = as_matrix(Qw, "Qw"), as_matrix(Qv, "Qv")
+        self.Qx = None if Qx is None else as_matrix(Qx, "Qx")
+
+    def _to_core(self):
+        w = _core.Weights()
+        for name in ("Ru", "Rd", "Q2", "Qw", "Qv"):
+            setattr(w, name, getattr(self, name))
+        if self.Qx is not None:
+            w.Qx = self.Qx
+        return w
+
+    def scaled(self, **factors):
+        """A copy with some weights multiplied by scalars, e.g. ``w.scaled(Rd=10)``."""
+        out = Weights(self.Ru, self.Rd, self.Q2, self.Qw, self.Qv, self.Qx)
+        for name, factor in factors.items():
+            if getattr(out, name, None) is None:
+                raise InputError(f"unknown or unset weight {name!r}")
+            setattr(out, name, getattr(out, name) * float(factor))
+        return out
+
+    def __repr__(self):
+        return "Weights(" + ", ".join(
+            f"{k}={getattr(self, k).shape}" for k in ("Ru", "Rd", "Q2", "Qw", "Qv")) + ")"
+
+
+class Design:
+    """Result of :func:`design`: the gains of the final law (17) and every check.
+
+    Attributes
+    ----------
+    gamma : float
+        Attenuation level used (the smallest feasible one found by the search).
+    K1 : (m, n) ndarray
+        Step-1 stabilising gain; ``phi = A - B K1`` (n, n).
+    L : (n + nd, p) ndarray
+        Filter gain on ``z = [x; d]``, current-estimate form ``z = zp + L (y - [C H] zp)``.
+    Lp : (n + nd, p) ndarray
+        The same filter's predictor gain ``[[A, G], [0, I]] L``.
+    Bplus, M3 : (m, n), (n, n) ndarray
+        Step 3: ``B+`` and ``I - B B+``.
+    F, Fplus : (r, m), (m, r) ndarray
+        Step 4: ``F = Cr (I - phi)^-1 B`` and its pseudo-inverse.
+    Bd, Q, Hr, M, P, M2, T, S1, S2 : ndarray
+        Step 5 (ERRATA's one-page method); ``P`` (n, n) is the MDARE solution.
+    Kx2 : (m, n), KS1, KS2 : (m, r) ndarray
+        Step 5 gains of (16).
+    Kx : (m, n), Kr : (m, r), Kd : (m, nd) ndarray
+        The final law (17):
+        ``ut_k = -Kx xhat_k - KS2 (r_{k+1} - r_k) + Kr r_{k+1} + Kd dhat_k``.
+    gamma_log : list of dict
+        Every gamma tried: ``gamma``, ``feasible``, ``failed`` (the condition that failed:
+        ``"mdare"``, ``"P_psd"``, ``"hessian"`` or ``"phi2_stable"``), ``value``, ``detail``.
+    report : dict
+        Every check, name -> dict(``value``, ``limit``, ``ok``, ``description``).
+    marginal_modes : list of dict
+        Filter modes on the unit circle (ERRATA E11): ``eigenvalue``, ``kind``, ``states``.
+    """
+
+    def __init__(self, core, plant, weights):
+        self._core = core
+        self.plant = plant
+        self.weights = weights
+        self.gamma = float(core.gamma)
+        for name in _MATRICES:
+            arr = np.array(getattr(core, name))
+            arr.setflags(write=False)
+            setattr(self, name, arr)
+        self.filter_limiting = bool(core.filter_limiting)
+        self.gamma_log = [dict(gamma=t.gamma, feasible=t.feasible, failed=t.failed,
+                               value=t.value, detail=t.detail) for t in core.gamma_log]
+        self.report = {c.name: dict(value=c.value, limit=c.limit, ok=c.ok,
+                                    description=c.description) for c in core.report}
+        names = list(core.augmented_names)
+        self.marginal_modes = [
+            dict(eigenvalue=md.eigenvalue, kind=md.kind,
+                 states=[names[i] for i in np.flatnonzero(np.asarray(md.direction) > 0.1)])
+            for md in core.marginal_modes]
+
+    @property
+    def estimator_radius(self):
+        """Spectral radius of the real estimation-error dynamics (ERRATA E8)."""
+        return self.report["estimator_radius"]["value"]
+
+    def controller(self):
+        """The runtime controller (C++) holding the estimator state; see ``Controller``."""
+        from .controller import controller_for
+        return controller_for(self.plant, self)
+
+    def finite_horizon(self, r, r_inf=None):
+        """Finite-horizon minimax tracker for a reference known over N steps (ERRATA E4).
+
+        Parameters
+        ----------
+        r : (N + 1, r) array_like
+            Reference ``r_0 .. r_N``.
+        r_inf : (r,) array_like, optional
+            Steady-state reference the problem is centred on (default ``r[-1]``).
+
+        Returns
+        -------
+        FiniteHorizon
+            ``P`` list of N + 1 (n, n) arrays, ``s`` (N + 1, n), ``Kx2`` list of N (m, n)
+            gains and ``feedforward`` (N, m): ``du_k = -Kx2[k] dx_k + feedforward[k]``.
+        """
+        r = np.atleast_2d(np.asarray(r, dtype=float))
+        if r.shape[1] != self.plant.r and r.shape[0] == self.plant.r:
+            r = r.T
+        r_inf = r[-1] if r_inf is None else np.asarray(r_inf, dtype=float).reshape(-1)
+        return _core.finite_horizon(self._core, self.plant.B, self.weights.Ru,
+                                    np.ascontiguousarray(r - r_inf))
+
+    def summary(self):
+        """A few lines: gamma, the spectral radii and any failed check."""
+        rows = [f"gamma = {self.gamma:.6g} ({len(self.gamma_log)} trials)"]
+        for key in ("phi_radius", "phi2_radius", "game_radius", "estimator_radius",
+                    "mdare_residual", "filter_marginal_modes"):
+            if key in self.report:
+                c = self.report[key]
+                rows.append(f"{key:<24} {c['value']:.6g}  {'ok' if c['ok'] else 'NOT OK'}")
+        return "\n".join(rows)
+
+    def __repr__(self):
+        return f"<Design gamma={self.gamma:.6g} n={self.plant.n} m={self.plant.m}>"
+
+
+_FEEDBACK = {"lqr": _core.FeedbackMethod.lqr, "poles": _core.FeedbackMethod.poles,
+             "given": _core.FeedbackMethod.given}
+
+
+def design_options(*, Q1=None, R1=None, poles=None, K1=None, estimator="plant",
+                   marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8):
+    """The C++ options struct for :func:`design` (arguments as there)."""
+    opt = _core.DesignOptions()
+    chosen = [k for k, v in (("poles", poles), ("K1", K1)) if v is not None]
+    if len(chosen) > 1:
+        raise InputError("give at most one of poles= and K1=")
+    if poles is not None:
+        if Q1 is not None or R1 is not None:
+            raise InputError("Q1/R1 are LQR weights; they cannot be combined with poles=")
+        opt.feedback = _FEEDBACK["poles"]
+        opt.poles = np.asarray(poles, dtype=complex).reshape(-1)
+    elif K1 is not None:
+        opt.feedback = _FEEDBACK["given"]
+        opt.K1 = as_matrix(K1, "K1")
+    else:
+        if Q1 is not None:
+            opt.Q1 = as_matrix(Q1, "Q1")
+        if R1 is not None:
+            opt.R1 = as_matrix(R1, "R1")
+    if estimator not in ("plant", "stabilized"):
+        raise InputError(f"estimator must be 'plant' or 'stabilized', got {estimator!r}")
+    opt.estimator = getattr(_core.EstimatorModel, estimator)
+    if marginal not in ("raise", "allow"):
+        raise InputError(f"marginal must be 'raise' or 'allow', got {marginal!r}")
+    opt.marginal = _core.MarginalPolicy.raise_ if marginal == "raise" else _core.MarginalPolicy.allow
+    if gamma is not None:
+        g = float(gamma)
+        if not (np.isfinite(g) and g > 0):
+            raise InputError(f"gamma must be positive and finite, got {gamma!r}")
+        opt.gamma = g
+    opt.gamma_tol = float(gamma_tol)
+    opt.gamma_max = float(gamma_max)
+    return opt
+
+
+def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="plant",
+           marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8):
+    """Design the minimax tracking controller of the paper (six steps, ERRATA's method).
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant of equation (1).
+    weights : Weights
+        ``Ru, Rd, Q2, Qw, Qv`` (and optionally ``Qx``).
+    Q1, R1 : array_like, optional
+        Step 1 by LQR on (A, B) with these weights (default identities).
+    poles : (n,) array_like, optional
+        Step 1 by pole placement instead.
+    K1 : (m, n) array_like, optional
+        Step 1 given.
+    estimator : {"plant", "stabilized"}
+        Model the filter gain is designed on: ``[[A, G], [0, I]]`` (default, ERRATA E8) or
+        the paper's literal ``[[phi, G], [0, I]]``. The real error dynamics is reported
+        either way (``report["estimator_radius"]``).
+    marginal : {"raise", "allow"}
+        What to do when the augmented filter has undetectable or unexcited modes on the
+        unit circle (ERRATA E11): raise an error naming them, or compute the limiting gain.
+    gamma : float, optional
+        Use this gamma (must be feasible) instead of searching.
+    gamma_tol : float
+        Relative tolerance of the bisection (default 1e-6).
+    gamma_max : float
+        Largest gamma tried before declaring the problem infeasible.
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    InputError
+        Bad shapes, non-finite or non-definite weights, a violated assumption (rank, stabilisability,
+        filter modes with ``marginal="raise"``).
+    NumericalError
+        A solver failed or a result failed verification.
+    InfeasibleError
+        No feasible gamma (or the given gamma is infeasible); the message names the condition.
+    """
+    if not hasattr(plant, "_core"):
+        raise InputError(f"plant must be a minimax_track.Plant, got {type(plant).__name__}")
+    if not isinstance(weights, Weights):
+        raise InputError(f"weights must be a minimax_track.Weights, got {type(weights).__name__}")
+    opt = design_options(Q1=Q1, R1=R1, poles=poles, K1=K1, estimator=estimator,
+                         marginal=marginal, gamma=gamma, gamma_tol=gamma_tol, gamma_max=gamma_max)
+    core = _core.design(plant._core, weights._to_core(), opt)
+    return Design(core, plant, weights)
