@@ -191,6 +191,16 @@ void step2_filter(const Plant& pl, const Weights& w, const DesignOptions& opt, D
       "spectral radius of the error dynamics of the model the gain was designed on");
 }
 
+// Runs one step, prefixing any error with the step's name so the user knows where it failed.
+template <class F>
+auto in_step(const char* step, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw Error(e.code(), std::string(step) + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
@@ -219,7 +229,7 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
                                             describe_modes(unstab, D.augmented_names) + ")");
 
   // Step 1.
-  D.K1 = step1_feedback(pl, opt, D);
+  D.K1 = in_step("step 1 (stabilising feedback)", [&] { return step1_feedback(pl, opt, D); });
   D.phi = pl.A - pl.B * D.K1;
   double rho_phi = spectral_radius(D.phi);
   add(D, "phi_radius", rho_phi, 1.0, rho_phi < 1.0, "spectral radius of phi = A - B K1");
@@ -228,7 +238,7 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
                                         "A - B K1 is " + fmt(rho_phi) + " >= 1");
 
   // Step 2.
-  step2_filter(pl, w, opt, D);
+  in_step("step 2 (augmented Kalman filter)", [&] { step2_filter(pl, w, opt, D); });
 
   // Step 3: least-squares cancellation.
   D.Bplus = pinv(pl.B, tol.rank);
@@ -260,7 +270,9 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
                       "' failed (" + t.detail + ")");
     D.gamma = opt.gamma;
   } else {
-    GammaSearchResult gs = search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
+    GammaSearchResult gs = in_step("step 5 (gamma search)", [&] {
+      return search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
+    });
     D.gamma = gs.gamma;
     D.P = gs.P;
     D.Kx2 = gs.Kx2;

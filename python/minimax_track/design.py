@@ -1,5 +1,7 @@
 """The six-step minimax tracking design: ``design(plant, weights, ...) -> Design``."""
 
+import warnings
+
 import numpy as np
 
 from . import _core
@@ -247,4 +249,10 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
     opt = design_options(Q1=Q1, R1=R1, poles=poles, K1=K1, estimator=estimator,
                          marginal=marginal, gamma=gamma, gamma_tol=gamma_tol, gamma_max=gamma_max)
     core = _core.design(plant._core, weights._to_core(), opt)
-    return Design(core, plant, weights)
+    result = Design(core, plant, weights)
+    est = result.report["estimator_radius"]
+    if not est["ok"]:
+        warnings.warn(f"the real estimation error is unstable: spectral radius "
+                      f"{est['value']:.6g} of [[A, G], [0, I]] (I - L [C H]) (estimator="
+                      f"{estimator!r}; see ERRATA E8)", RuntimeWarning, stacklevel=2)
+    return result

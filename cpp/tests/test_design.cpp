@@ -1,0 +1,79 @@
+// C++-only use of the core: the DARE and the six-step design on a small plant, without
+// Python. Returns nonzero on failure (run by ctest).
+#include <cmath>
+#include <cstdio>
+
+#include "minimax_track/dare.hpp"
+#include "minimax_track/design.hpp"
+#include "minimax_track/error.hpp"
+
+using mt::Mat;
+
+static int failures = 0;
+#define CHECK(cond)                                               \
+  do {                                                            \
+    if (!(cond)) {                                                \
+      std::printf("FAILED %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                 \
+    }                                                             \
+  } while (0)
+
+int main() {
+  // Scalar DARE x = a^2 x - a^2 b^2 x^2 / (r + b^2 x) + q has a closed form.
+  {
+    Mat A(1, 1), B(1, 1), Q(1, 1), R(1, 1);
+    A << 2.0;
+    B << 1.0;
+    Q << 1.0;
+    R << 1.0;
+    mt::DareResult res = mt::solve_dare(A, B, Q, R);
+    // x^2 - (a^2 + q - 1) x - q = 0 for b = r = 1
+    double a2 = 4.0, x = 0.5 * ((a2 - 1 + 1) + std::sqrt((a2 - 1 + 1) * (a2 - 1 + 1) + 4));
+    CHECK(std::abs(res.X(0, 0) - x) < 1e-12 * x);
+    CHECK(res.closed_loop_radius < 1.0);
+  }
+  // A non-stabilisable DARE is reported, not returned.
+  {
+    Mat A(2, 2), B(2, 1);
+    A << 2.0, 0.0, 0.0, 0.5;
+    B << 0.0, 1.0;
+    bool threw = false;
+    try {
+      mt::solve_dare(A, B, Mat::Identity(2, 2), Mat::Identity(1, 1));
+    } catch (const mt::Error& e) {
+      threw = !mt::is_input_error(e.code());
+    }
+    CHECK(threw);
+  }
+  // A double integrator with a constant input disturbance: the design verifies itself.
+  {
+    mt::Plant p;
+    const double dt = 0.1;
+    p.A = Mat(2, 2);
+    p.A << 1, dt, 0, 1;
+    p.B = Mat(2, 1);
+    p.B << 0.5 * dt * dt, dt;
+    p.G = p.B;
+    p.Cr = Mat(1, 2);
+    p.Cr << 1, 0;
+    p.C = Mat::Identity(2, 2);
+    p.H = Mat::Zero(2, 1);
+    p.V = Mat::Identity(2, 2);
+    mt::Weights w;
+    w.Ru = Mat::Identity(1, 1);
+    w.Rd = Mat::Identity(2, 2);
+    w.Q2 = 10 * Mat::Identity(1, 1);
+    w.Qw = 1e-2 * Mat::Identity(1, 1);
+    w.Qv = 1e-3 * Mat::Identity(2, 2);
+    mt::Design D = mt::design(p, w);
+    CHECK(D.gamma > 0.0);
+    CHECK(D.check("steady_state_reference_gain").value < 1e-9);
+    CHECK(D.check("phi2_radius").value < 1.0);
+    CHECK(D.check("estimator_radius").value < 1.0);
+    // G = B: the disturbance is cancelled exactly by -B+ G dhat, so Kd = -1 up to Kx2 terms
+    // that vanish because M3 G = 0.
+    CHECK(std::abs(D.Kd(0, 0) + 1.0) < 1e-9);
+  }
+  if (failures) std::printf("%d failure(s)\n", failures);
+  return failures ? 1 : 0;
+}

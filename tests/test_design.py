@@ -1,0 +1,241 @@
+"""The six steps of mt.design against independent numpy formulas (ERRATA's one-page
+method) and against python-control, and the properties listed at the end of ERRATA."""
+
+import warnings
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import minimax_track as mt
+from conftest import default_weights, random_plant
+
+# Gains are recomputed below in numpy from the same P: agreement to 1e-8 relative allows
+# for the conditioning of the inverses involved (cond(I - phi), cond(Z) < 1e3 on these
+# plants) while any formula error would show at O(1).
+RTOL = 1e-8
+
+
+def rel(x, y):
+    return np.linalg.norm(x - y) / max(np.linalg.norm(y), 1e-300)
+
+
+def augmented(plant, Ax=None):
+    n, nd = plant.n, plant.nd
+    Ax = plant.A if Ax is None else Ax
+    Aa = np.block([[Ax, plant.G], [np.zeros((nd, n)), np.eye(nd)]])
+    Ca = np.hstack([plant.C, plant.H])
+    return Aa, Ca
+
+
+@pytest.fixture(params=range(6))
+def case(request):
+    plant = random_plant(request.param, n=5 + request.param % 3, m=2 + request.param % 2, nd=2, r=2)
+    w = default_weights(plant)
+    return plant, w, mt.design(plant, w)
+
+
+def test_step1_is_control_dlqr(case):
+    plant, w, D = case
+    K, _, _ = control.dlqr(plant.A, plant.B, np.eye(plant.n), np.eye(plant.m))
+    assert rel(D.K1, K) < RTOL
+    assert rel(D.phi, plant.A - plant.B @ K) < RTOL
+
+
+def test_step2_filter_matches_control_dlqe(case):
+    plant, w, D = case
+    Aa, Ca = augmented(plant)
+    Gn = np.vstack([np.zeros((plant.n, plant.nd)), np.eye(plant.nd)])
+    Lp, P, _ = control.dlqe(Aa, Gn, Ca, w.Qw, plant.V @ w.Qv @ plant.V.T)
+    assert rel(D.Lp, Lp) < RTOL
+    # current-estimate form: the predictor gain is Aa L
+    assert rel(Aa @ D.L, Lp) < RTOL
+    real = max(abs(np.linalg.eigvals(Aa @ (np.eye(len(Aa)) - D.L @ Ca))))
+    assert D.report["estimator_radius"]["value"] == pytest.approx(real, rel=1e-9)
+    assert real < 1
+
+
+def test_steps_3_to_6_match_errata_formulas(case):
+    plant, w, D = case
+    A, B, G, Cr = plant.A, plant.B, plant.G, plant.Cr
+    n = plant.n
+    In = np.eye(n)
+    phi = D.phi
+    Bp = np.linalg.pinv(B)
+    M3 = In - B @ Bp
+    F = Cr @ np.linalg.solve(In - phi, B)
+    Fp = np.linalg.pinv(F)
+    Bd = np.hstack([G, -B @ Bp @ G])
+    Q = Cr.T @ w.Q2 @ Cr
+    Hr = Cr.T @ np.linalg.inv(Cr @ Cr.T)
+    g = D.gamma
+    M = B @ np.linalg.solve(w.Ru, B.T) - Bd @ np.linalg.solve(w.Rd, Bd.T) / g**2
+    P = D.P
+    # P solves the MDARE P = Q + phi' P (I + M P)^-1 phi
+    assert rel(Q + phi.T @ P @ np.linalg.solve(In + M @ P, phi), P) < 1e-10
+    M2 = np.linalg.inv(In + P @ M)
+    T = phi.T @ M2
+    Z = np.block([[In, -T], [T, In - 2 * T]])
+    S = np.linalg.solve(Z, np.vstack([Q @ Hr, np.zeros_like(Q @ Hr)]))
+    S1, S2 = S[:n], S[n:]
+    Kx2 = np.linalg.solve(w.Ru, B.T @ P @ np.linalg.solve(In + M @ P, phi))
+    KS2 = np.linalg.solve(w.Ru, B.T @ M2 @ S2)
+    iphi = np.linalg.inv(In - phi)
+    Kr = (Kx2 @ iphi @ B + np.eye(plant.m)) @ Fp
+    Kd = (Kx2 @ iphi @ M3 - Kx2 @ iphi @ B @ Fp @ Cr @ iphi @ M3 - Fp @ Cr @ iphi @ M3 - Bp) @ G
+    for name, ref in [("Bplus", Bp), ("M3", M3), ("F", F), ("Fplus", Fp), ("Bd", Bd), ("Q", Q),
+                      ("Hr", Hr), ("M", M), ("M2", M2), ("T", T), ("S1", S1), ("S2", S2),
+                      ("Kx2", Kx2), ("KS2", KS2), ("Kr", Kr), ("Kd", Kd)]:
+        assert rel(getattr(D, name), ref) < RTOL, name
+    assert rel(D.Kx, D.K1 + Kx2) < RTOL
+
+
+def test_e9_identities(case):
+    plant, w, D = case
+    In = np.eye(plant.n)
+    QH = D.Q @ D.Hr
+    ImT = In - D.T
+    assert rel(D.S1 - D.S2, np.linalg.solve(ImT, QH)) < RTOL
+    assert rel(-D.S2, D.T @ np.linalg.solve(ImT @ ImT, QH)) < RTOL
+
+
+def test_feasibility_conditions_hold_at_gamma(case):
+    plant, w, D = case
+    H = D.gamma**2 * w.Rd - D.Bd.T @ D.P @ D.Bd
+    assert np.linalg.eigvalsh(H).min() > 0
+    assert np.linalg.eigvalsh(D.P).min() > -1e-9 * np.linalg.norm(D.P)
+    assert max(abs(np.linalg.eigvals(D.phi - plant.B @ D.Kx2))) < 1
+    assert all(c["ok"] for k, c in D.report.items())
+
+
+def test_gamma_is_smallest_feasible(case):
+    """Bisection: gamma (1 - 2 tol) must be infeasible and the log must show why."""
+    plant, w, D = case
+    log = D.gamma_log
+    assert min(t["gamma"] for t in log if t["feasible"]) == D.gamma
+    infeasible = [t for t in log if not t["feasible"]]
+    assert infeasible and all(t["failed"] in ("mdare", "P_psd", "hessian", "phi2_stable")
+                              for t in infeasible)
+    below = max(t["gamma"] for t in infeasible if t["gamma"] < D.gamma)
+    assert (D.gamma - below) <= 1e-6 * D.gamma
+    with pytest.raises(mt.InfeasibleError, match="not feasible: condition"):
+        mt.design(plant, w, gamma=D.gamma * (1 - 1e-4))
+    D2 = mt.design(plant, w, gamma=2 * D.gamma)
+    assert D2.gamma == 2 * D.gamma and len(D2.gamma_log) == 1
+
+
+def closed_loop_numpy(plant, D, r, d, steps):
+    """Reference loop of the final law (17) with the current-estimate filter (no noise)."""
+    n, nd = plant.n, plant.nd
+    Aa, Ca = augmented(plant)
+    Ba = np.vstack([plant.B, np.zeros((nd, plant.m))])
+    x = np.zeros(n)
+    zp = np.zeros(n + nd)
+    e = []
+    for k in range(steps):
+        y = plant.C @ x + plant.H @ d(k)
+        z = zp + D.L @ (y - Ca @ zp)
+        xh, dh = z[:n], z[n:]
+        u = -D.Kx @ xh - D.KS2 @ (r(k + 1) - r(k)) + D.Kr @ r(k + 1) + D.Kd @ dh
+        e.append(plant.Cr @ x - r(k))
+        x = plant.A @ x + plant.B @ u + plant.G @ d(k)
+        zp = Aa @ z + Ba @ u
+    return np.array(e), z[n:]
+
+
+def test_zero_steady_state_error_constant_reference_and_disturbance(case):
+    plant, w, D = case
+    rc = np.array([1.0, -0.5])
+    dc = np.array([0.3, -0.2])
+    e, dhat = closed_loop_numpy(plant, D, lambda k: rc, lambda k: dc, 3000)
+    # The loop is stable with radius < 0.9 on these plants: 3000 steps bring the
+    # transient below rounding; 1e-9 is rounding in the loop's arithmetic, scaled by |r|.
+    assert np.abs(e[-1]).max() < 1e-9
+    assert np.abs(dhat - dc).max() < 1e-9
+
+
+def test_ramp_error_bounded_and_settles(case):
+    plant, w, D = case
+    slope = np.array([0.01, -0.02])
+    e, _ = closed_loop_numpy(plant, D, lambda k: k * slope, lambda k: np.array([0.1, 0.1]), 4000)
+    # Theorem 2: bounded; and for a ramp the error converges to a constant.
+    assert np.all(np.isfinite(e))
+    assert np.abs(e[-200:] - e[-1]).max() < 1e-9 * max(1.0, np.abs(e[-1]).max())
+
+
+def test_finite_horizon_converges_to_mdare(case):
+    plant, w, D = case
+    gaps = []
+    for N in (5, 20, 80, 320):
+        fh = D.finite_horizon(np.zeros((N + 1, plant.r)))
+        gaps.append(rel(fh.P[0], D.P))
+    assert gaps[-1] < 1e-8
+    assert all(b <= a + 1e-14 for a, b in zip(gaps, gaps[1:]))
+    fh = D.finite_horizon(np.zeros((321, plant.r)))
+    assert rel(fh.Kx2[0], D.Kx2) < 1e-8
+    assert np.abs(fh.feedforward).max() == 0.0
+    # P_N = Q (E3): the terminal weight
+    assert rel(fh.P[-1], D.Q) == 0.0
+
+
+def test_finite_horizon_costate_is_preview_sum(case):
+    """E9: far from the horizon end s_k = sum_j T^j Q Hr dr_{k+j}."""
+    plant, w, D = case
+    rng = np.random.default_rng(0)
+    N = 400
+    dr = np.zeros((N + 1, plant.r))
+    dr[:60] = rng.standard_normal((60, plant.r))
+    fh = D.finite_horizon(dr, r_inf=np.zeros(plant.r))
+    QH = D.Q @ D.Hr
+    s0 = sum(np.linalg.matrix_power(D.T, j) @ QH @ dr[j] for j in range(60))
+    assert rel(fh.s[0], s0) < 1e-8
+
+
+def test_stabilized_estimator_reports_real_error_dynamics():
+    """ERRATA E8: a gain designed on [[phi, G], [0, I]] can leave the real error unstable;
+    the design must say so (and warn), and the default design must not."""
+    plant = random_plant(0, n=6, m=2, nd=2, r=2, p=3, measure_all=False, rho=1.2)
+    w = default_weights(plant)
+    with pytest.warns(RuntimeWarning, match="estimation error is unstable"):
+        Ds = mt.design(plant, w, estimator="stabilized")
+    assert Ds.report["estimator_radius_designed"]["value"] < 1
+    assert Ds.report["estimator_radius"]["value"] > 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Dp = mt.design(plant, w)
+    assert Dp.report["estimator_radius"]["value"] < 1
+    assert rel(Ds.Kx, Dp.Kx) < 1e-12  # the tracker does not depend on the estimator
+
+
+def test_given_K1_and_custom_lqr_weights():
+    plant = random_plant(3)
+    w = default_weights(plant)
+    D = mt.design(plant, w, Q1=5 * np.eye(plant.n), R1=np.eye(plant.m))
+    K, _, _ = control.dlqr(plant.A, plant.B, 5 * np.eye(plant.n), np.eye(plant.m))
+    assert rel(D.K1, K) < RTOL
+    D2 = mt.design(plant, w, K1=K)
+    assert rel(D2.Kx, D.Kx) < 1e-10
+    bad = np.zeros((plant.m, plant.n))
+    with pytest.raises(mt.InputError, match="K1 does not stabilise .* spectral radius"):
+        mt.design(plant, w, K1=bad)
+
+
+def test_quadrotor_marginal_modes():
+    """ERRATA E11: the quadrotor's augmented filter has undetectable modes at 1 (u, v)."""
+    from minimax_track.models import quadrotor
+    plant = quadrotor()
+    w = mt.Weights(10 * np.eye(4), 1e3 * np.eye(6), np.diag([1e5, 1e4, 1e4, 1e6]),
+                   (0.02 / 3) ** 2 * np.eye(3), np.eye(14))
+    with pytest.raises(mt.InputError, match=r"undetectable \(lambda = 1 along u; lambda = 1 along v\)"):
+        mt.design(plant, w)
+    D = mt.design(plant, w, marginal="allow")
+    und = [m["states"] for m in D.marginal_modes if m["kind"] == "undetectable"]
+    assert sorted(und) == [["u"], ["v"]]
+    assert D.filter_limiting
+    assert D.report["estimator_radius"]["value"] == pytest.approx(1.0, abs=1e-6)
+    # ERRATA N3: near the smallest gamma the binding condition is the Hessian.
+    below = max((t for t in D.gamma_log if not t["feasible"] and t["gamma"] < D.gamma),
+                key=lambda t: t["gamma"])
+    assert below["failed"] == "hessian"
+    assert all(c["ok"] for c in D.report.values())
