@@ -239,3 +239,14 @@ def test_quadrotor_marginal_modes():
                 key=lambda t: t["gamma"])
     assert below["failed"] == "hessian"
     assert all(c["ok"] for c in D.report.values())
+
+
+def test_step1_by_pole_placement():
+    plant = random_plant(4)
+    w = default_weights(plant)
+    poles = np.array([0.5, 0.6, 0.7, 0.3 + 0.2j, 0.3 - 0.2j, 0.1])
+    D = mt.design(plant, w, poles=poles)
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(D.phi)), np.sort_complex(poles), atol=1e-8)
+    assert D.report["steady_state_reference_gain"]["ok"]
+    with pytest.raises(mt.InputError, match="at most one of poles= and K1="):
+        mt.design(plant, w, poles=poles, K1=D.K1)

@@ -7,10 +7,7 @@
 #include "minimax_track/gamma_search.hpp"
 #include "minimax_track/lqr.hpp"
 #include "minimax_track/modes.hpp"
-#if __has_include("minimax_track/place.hpp")
 #include "minimax_track/place.hpp"
-#define MT_HAVE_PLACE 1
-#endif
 
 namespace mt {
 
@@ -112,11 +109,7 @@ Mat step1_feedback(const Plant& pl, const DesignOptions& opt, Design& D) {
       return lq.K;
     }
     case FeedbackMethod::kPoles:
-#ifdef MT_HAVE_PLACE
       return place(pl.A, pl.B, opt.poles);
-#else
-      throw Error(ErrorCode::kInvalidOption, "pole placement is not built");
-#endif
     case FeedbackMethod::kGiven:
       check_shape(opt.K1, "K1", m, n);
       check_finite(opt.K1, "K1");
@@ -286,17 +279,33 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
     throw Error(ErrorCode::kBreakdown, "I + P M is singular: condition number " + fmt(c_ipm));
   D.M2 = IPM.partialPivLu().solve(In);
   D.T = D.phi.transpose() * D.M2;
+  // Z [S1; S2] = [Q Hr; 0] of (15). Z's blocks commute, so det Z = det (I - T)^2 and Z is
+  // invertible iff I - T is; solving through I - T (E9: S1 - S2 = (I - T)^-1 Q Hr,
+  // S2 = -T (I - T)^-2 Q Hr) squares a smaller condition number than cond(Z) itself.
   Mat Z(2 * n, 2 * n);
   Z << In, -D.T, D.T, In - 2.0 * D.T;
-  double c_z = condition_number(Z);
-  add(D, "cond_Z", c_z, tol.cond, c_z < tol.cond, "condition number of Z in (15)");
-  if (!(c_z < tol.cond))
-    throw Error(ErrorCode::kAssumption, "Z of (15) is singular: condition number " + fmt(c_z));
-  Mat rhs = Mat::Zero(2 * n, r);
-  rhs.topRows(n) = D.Q * D.Hr;
-  Mat S = Z.partialPivLu().solve(rhs);
-  D.S1 = S.topRows(n);
-  D.S2 = S.bottomRows(n);
+  Mat ImT = In - D.T;
+  double c_imt = condition_number(ImT);
+  add(D, "cond_Z", condition_number(Z), 1.0 / tol.rank, true, "condition number of Z in (15)");
+  add(D, "cond_I_minus_T", c_imt, tol.cond, c_imt < tol.cond,
+      "condition number of I - T (Z of (15) is invertible iff I - T is)");
+  if (!(c_imt < tol.cond))
+    throw Error(ErrorCode::kAssumption, "Z of (15) is singular: I - T has condition number " +
+                                            fmt(c_imt) + " (T = phi' (I + P M)^-1 has an eigenvalue near 1)");
+  const Mat QH = D.Q * D.Hr;
+  Eigen::PartialPivLU<Mat> imt(ImT);
+  Mat D12 = imt.solve(QH);  // S1 - S2
+  D.S2 = -D.T * imt.solve(D12);
+  D.S1 = D.S2 + D12;
+  {
+    Mat S(2 * n, r);
+    S << D.S1, D.S2;
+    Mat rhs = Mat::Zero(2 * n, r);
+    rhs.topRows(n) = QH;
+    double zres = (Z * S - rhs).norm() / std::max(QH.norm() + Z.norm() * S.norm(), 1e-300);
+    add(D, "Z_residual", zres, 1e-12, zres <= 1e-12,
+        "backward residual ||Z S - [Q Hr; 0]|| / (||Q Hr|| + ||Z|| ||S||) of (15)");
+  }
   Eigen::LLT<Mat> Ru(w.Ru);
   Mat BtM2 = pl.B.transpose() * D.M2;
   D.KS1 = Ru.solve(BtM2 * D.S1);
@@ -325,7 +334,6 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   add(D, "P_min_eig", min_eig_relative(D.P), 0.0, min_eig_relative(D.P) > -1e-9,
       "lambda_min/|lambda|_max of P");
   // E9: (S1 - S2) = (I - T)^-1 Q Hr and -S2 = T (I - T)^-2 Q Hr, as residuals.
-  Mat ImT = In - D.T, QH = D.Q * D.Hr;
   double e9a = rel(ImT * (D.S1 - D.S2), QH);
   double e9b = rel(-ImT * ImT * D.S2, D.T * QH);
   add(D, "e9_residual", std::max(e9a, e9b), vt, std::max(e9a, e9b) <= vt,

@@ -10,13 +10,26 @@ if _os.environ.get("MINIMAX_TRACK_CORE_DIR"):
     __path__.insert(0, _os.environ["MINIMAX_TRACK_CORE_DIR"])
 
 from .errors import DesignError, InfeasibleError, InputError, NumericalError  # noqa: E402
+from . import signals  # noqa: E402
+from .closed_loop import (  # noqa: E402
+    closed_loop_matrices, closed_loop_statespace, forced_response_trajectories)
+from .controller import Controller, controller_for, gains_for  # noqa: E402
 from .design import Design, Weights, design  # noqa: E402
+from .metrics import Metrics, tracking_metrics  # noqa: E402
+from .monte_carlo import MonteCarloResult, monte_carlo  # noqa: E402
+from .signals import EarthFrame, GaussianNoise, UniformNoise, realisation_seed  # noqa: E402
+from .simulate import SimulationResult, simulate  # noqa: E402
+from .place import place  # noqa: E402
 from .plant import Plant  # noqa: E402
 from .riccati import dare, dlqe, dlqe_filter, dlqr, solve_dare  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Plant", "Weights", "Design", "design", "DesignError", "InputError", "NumericalError", "InfeasibleError",
+    "Plant", "Weights", "Design", "design", "place",
+    "simulate", "SimulationResult", "monte_carlo", "MonteCarloResult",
+    "Controller", "controller_for", "gains_for", "tracking_metrics", "Metrics",
+    "GaussianNoise", "UniformNoise", "EarthFrame", "realisation_seed", "signals",
+    "closed_loop_statespace", "closed_loop_matrices", "forced_response_trajectories", "DesignError", "InputError", "NumericalError", "InfeasibleError",
     "dare", "solve_dare", "dlqr", "dlqe", "dlqe_filter",
 ]

@@ -1,0 +1,157 @@
+"""Benchmark of issue 3: closed-loop simulation on the quadrotor-sized loop
+(14 states, 4 inputs, 3 disturbances, 14 measured outputs, 4 tracking outputs).
+
+Side by side in one run: steps per second of mt.simulate, of a plain numpy loop doing the
+same operations, and of control.forced_response on the same closed loop (built once); and
+Monte Carlo throughput on 1 and 2 threads. Medians over repeats.
+
+Targets (issue 3): >= 50x the numpy loop, >= 10x forced_response, >= 1e6 steps/s on one
+core, >= 1.8x from the second thread.
+
+    MINIMAX_TRACK_CORE_DIR=build/<dir> PYTHONPATH=python python benchmarks/bench_simulate.py
+"""
+
+import argparse
+import os
+import statistics
+import time
+import types
+
+import numpy as np
+
+from minimax_track import Plant, dlqe_filter, dlqr
+from minimax_track.closed_loop import closed_loop_statespace
+from minimax_track.monte_carlo import monte_carlo
+from minimax_track.signals import GaussianNoise
+from minimax_track.simulate import simulate
+
+N_X, N_U, N_D, N_Y, N_R = 14, 4, 3, 14, 4
+
+
+def quad_sized(seed=0):
+    """A random stable plant of the quadrotor's size and a stabilising stand-in design."""
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((N_X, N_X))
+    A *= 0.95 / max(abs(np.linalg.eigvals(A)))
+    B, G = rng.standard_normal((N_X, N_U)), rng.standard_normal((N_X, N_D))
+    Cr, C, H = (rng.standard_normal((N_R, N_X)), rng.standard_normal((N_Y, N_X)),
+                rng.standard_normal((N_Y, N_D)))
+    plant = Plant(A, B, G, Cr, C, H, np.eye(N_Y), dt=0.01)
+    Kx = dlqr(A, B, np.eye(N_X), np.eye(N_U))[0]
+    Aa = np.block([[A, G], [np.zeros((N_D, N_X)), np.eye(N_D)]])
+    Ca = np.hstack([C, H])
+    L = dlqe_filter(Aa, np.vstack([np.zeros((N_X, N_D)), np.eye(N_D)]), Ca,
+                    0.1 * np.eye(N_D), np.eye(N_Y))[0]
+    Iphi = np.linalg.inv(np.eye(N_X) - (A - B @ Kx))
+    Finv = np.linalg.inv(Cr @ Iphi @ B)
+    des = types.SimpleNamespace(Kx=Kx, KS2=0.1 * rng.standard_normal((N_U, N_R)), Kr=Finv,
+                                Kd=-Finv @ Cr @ Iphi @ G, L=L)
+    return plant, des, Aa, Ca
+
+
+def signals(N, seed=1):
+    rng = np.random.default_rng(seed)
+    return dict(r=rng.standard_normal((N + 1, N_R)), d=rng.standard_normal((N, N_D)),
+                w=0.1 * rng.standard_normal((N, N_D)), v=0.1 * rng.standard_normal((N, N_Y)))
+
+
+def numpy_loop(plant, des, Aa, Ca, r, d, w, v):
+    """The same loop in plain numpy (matrices fetched once, one @ per product)."""
+    A, B, G, C, H, V, Cr = plant.A, plant.B, plant.G, plant.C, plant.H, plant.V, plant.Cr
+    L, Kx, KS2, Kr, Kd = des.L, des.Kx, des.KS2, des.Kr, des.Kd
+    Ba = np.vstack([B, np.zeros((N_D, N_U))])
+    N = r.shape[0] - 1
+    x, zp = np.zeros(N_X), np.zeros(N_X + N_D)
+    X = np.empty((N + 1, N_X))
+    Z = np.empty((N, N_X + N_D))
+    U = np.empty((N, N_U))
+    YR = np.empty((N + 1, N_R))
+    for k in range(N):
+        dw = d[k] + w[k]
+        y = C @ x + H @ dw + V @ v[k]
+        z = zp + L @ (y - Ca @ zp)
+        ut = -Kx @ z[:N_X] - KS2 @ (r[k + 1] - r[k]) + Kr @ r[k + 1] + Kd @ z[N_X:]
+        zp = Aa @ z + Ba @ ut
+        X[k], Z[k], U[k], YR[k] = x, z, ut, Cr @ x
+        x = A @ x + B @ ut + G @ dw
+    X[N], YR[N] = x, Cr @ x
+    return X, Z, U, YR
+
+
+def timed(fn):
+    """(wall seconds, process CPU seconds) of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w0, time.process_time() - c0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer steps and rounds")
+    ap.add_argument("--rounds", type=int, default=None, help="rounds of every measurement")
+    args = ap.parse_args()
+    q = args.quick
+    rounds = args.rounds or (3 if q else 5)
+    plant, des, Aa, Ca = quad_sized()
+
+    import control
+    sys = closed_loop_statespace(plant, des, dt=1)
+
+    N_mt, N_np, N_fr = (20_000, 1_000, 5_000) if q else (200_000, 5_000, 50_000)
+    s_mt, s_np, s_fr = signals(N_mt), signals(N_np), signals(N_fr)
+    # forced_response inputs [r_{k+1}; r_k; d; w; v] over N+1 samples (the last one only
+    # feeds outputs that are not compared).
+    parts = [np.vstack([s_fr["r"][1:], s_fr["r"][-1:]]), s_fr["r"]]
+    parts += [np.vstack([s_fr[k], np.zeros((1, s_fr[k].shape[1]))]) for k in ("d", "w", "v")]
+    U = np.hstack(parts).T
+    T = np.arange(N_fr + 1)
+
+    N_mc, R = (5_000, 8) if q else (20_000, 32)
+    s_mc = signals(N_mc)
+    mc_kw = dict(r=s_mc["r"], d=s_mc["d"], w=GaussianNoise(0.01 * np.eye(N_D)),
+                 v=GaussianNoise(0.01 * np.eye(N_Y)), realisations=R)
+
+    cases = {
+        "mt.simulate": (N_mt, lambda: simulate(plant, des, **s_mt)),
+        "numpy loop": (N_np, lambda: numpy_loop(plant, des, Aa, Ca, **s_np)),
+        "control.forced_response": (N_fr, lambda: control.forced_response(sys, T=T, U=U)),
+        "mt.monte_carlo, 1 thread": (R * N_mc, lambda: monte_carlo(plant, des, threads=1, **mc_kw)),
+        "mt.monte_carlo, 2 threads": (R * N_mc, lambda: monte_carlo(plant, des, threads=2, **mc_kw)),
+    }
+    for _, fn in cases.values():  # warm-up
+        fn()
+    # Interleaved rounds, so that a change of machine load hits every case alike.
+    wall = {k: [] for k in cases}
+    cpu = {k: [] for k in cases}
+    for _ in range(rounds):
+        for name, (_, fn) in cases.items():
+            w, c = timed(fn)
+            wall[name].append(w)
+            cpu[name].append(c)
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"closed loop: n={N_X}, m={N_U}, nd={N_D}, p={N_Y}, r={N_R}; "
+          f"{os.cpu_count()} CPU(s), load average {load:.2f}; medians of {rounds} rounds")
+    print(f"{'what':<28} {'steps':>8} {'wall s':>9} {'steps/s':>10} {'cpu s':>9} {'steps/cpu-s':>12}")
+    rate, cpu_rate = {}, {}
+    for name, (steps, _) in cases.items():
+        w, c = statistics.median(wall[name]), statistics.median(cpu[name])
+        rate[name], cpu_rate[name] = steps / w, steps / c
+        print(f"{name:<28} {steps:>8} {w:>9.4f} {rate[name]:>10.3e} {c:>9.4f} {cpu_rate[name]:>12.3e}")
+    sim = "mt.simulate"
+    print()
+    print("ratios (wall clock; in parentheses: CPU time)")
+    print(f"  mt.simulate / numpy loop       {rate[sim] / rate['numpy loop']:7.1f}x "
+          f"({cpu_rate[sim] / cpu_rate['numpy loop']:.1f}x)   target >= 50x")
+    print(f"  mt.simulate / forced_response  {rate[sim] / rate['control.forced_response']:7.1f}x "
+          f"({cpu_rate[sim] / cpu_rate['control.forced_response']:.1f}x)   target >= 10x")
+    print(f"  mt.simulate steps/s            {rate[sim]:9.3e} ({cpu_rate[sim]:.3e})   target >= 1e6")
+    two, one = rate["mt.monte_carlo, 2 threads"], rate["mt.monte_carlo, 1 thread"]
+    busy = statistics.median(cpu["mt.monte_carlo, 2 threads"]) / statistics.median(
+        wall["mt.monte_carlo, 2 threads"])
+    print(f"  Monte Carlo 2 / 1 threads      {two / one:7.2f}x   target >= 1.8x "
+          f"(2-thread run used {busy:.2f} CPUs on average; < 1.8 means the machine was busy)")
+
+
+if __name__ == "__main__":
+    main()

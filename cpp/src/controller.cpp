@@ -1,0 +1,131 @@
+#include "minimax_track/controller.hpp"
+
+#include <string>
+#include <utility>
+
+#include "minimax_track/error.hpp"
+#include "minimax_track/validate.hpp"
+
+namespace mt {
+
+void ControllerGains::validate() const {
+  if (n < 1) throw Error(ErrorCode::kShape, "controller needs n >= 1 states, got " + std::to_string(n));
+  if (nd < 0) throw Error(ErrorCode::kShape, "controller needs nd >= 0, got " + std::to_string(nd));
+  const long a = na();
+  check_shape(Aa, "Aa", a, a);
+  check_shape(Ba, "Ba", a, -1);
+  check_shape(Ca, "Ca", -1, a);
+  const long mm = Ba.cols(), pp = Ca.rows();
+  if (mm < 1) throw Error(ErrorCode::kShape, "Ba must have at least one column (inputs)");
+  if (pp < 1) throw Error(ErrorCode::kShape, "Ca must have at least one row (measurements)");
+  check_shape(L, "L", a, pp);
+  check_shape(Kx, "Kx", mm, n);
+  check_shape(Kr, "Kr", mm, -1);
+  if (Kr.cols() < 1) throw Error(ErrorCode::kShape, "Kr must have at least one column (tracking outputs)");
+  check_shape(KS2, "KS2", mm, Kr.cols());
+  check_shape(Kd, "Kd", mm, nd);
+  const char* names[] = {"Aa", "Ba", "Ca", "L", "Kx", "KS2", "Kr", "Kd"};
+  const Mat* mats[] = {&Aa, &Ba, &Ca, &L, &Kx, &KS2, &Kr, &Kd};
+  for (int i = 0; i < 8; ++i) check_finite(*mats[i], names[i]);
+}
+
+ControllerGains make_controller_gains(const Plant& plant, const Mat& Kx, const Mat& KS2,
+                                      const Mat& Kr, const Mat& Kd, const Mat& L) {
+  plant.validate();
+  const long n = plant.n(), nd = plant.nd(), m = plant.m(), p = plant.p(), r = plant.r();
+  // Check against the plant first so that the message names the design matrix.
+  check_shape(Kx, "Kx", m, n);
+  check_shape(KS2, "KS2", m, r);
+  check_shape(Kr, "Kr", m, r);
+  check_shape(Kd, "Kd", m, nd);
+  check_shape(L, "L", n + nd, p);
+  ControllerGains g;
+  g.n = n;
+  g.nd = nd;
+  g.Aa = Mat::Zero(n + nd, n + nd);
+  g.Aa.topLeftCorner(n, n) = plant.A;
+  g.Aa.topRightCorner(n, nd) = plant.G;
+  g.Aa.bottomRightCorner(nd, nd).setIdentity();
+  g.Ba = Mat::Zero(n + nd, m);
+  g.Ba.topRows(n) = plant.B;
+  g.Ca.resize(p, n + nd);
+  g.Ca << plant.C, plant.H;
+  g.L = L;
+  g.Kx = Kx;
+  g.KS2 = KS2;
+  g.Kr = Kr;
+  g.Kd = Kd;
+  g.validate();
+  return g;
+}
+
+Controller::Controller(ControllerGains gains) : g_(std::move(gains)) {
+  g_.validate();
+  const long a = g_.na(), m = g_.m(), p = g_.p(), r = g_.r(), n = g_.n, nd = g_.nd;
+  Mat Mz(a, a + p);
+  Mz.leftCols(a) = Mat::Identity(a, a) - g_.L * g_.Ca;
+  Mz.rightCols(p) = g_.L;
+  Mat Ku(m, a + 2 * r);
+  Ku.leftCols(n) = -g_.Kx;
+  Ku.middleCols(n, nd) = g_.Kd;
+  Ku.middleCols(a, r) = g_.Kr - g_.KS2;
+  Ku.rightCols(r) = g_.KS2;
+  Mat Mp(a, a + m);
+  Mp << g_.Aa, g_.Ba;
+  Mz_ = PackedMatrix(Mz);
+  Ku_ = PackedMatrix(Ku);
+  Mp_ = PackedMatrix(Mp);
+  s1_ = Vec::Zero(a + p);
+  s2_ = Vec::Zero(a + 2 * r);
+  s3_ = Vec::Zero(a + m);
+  bz_ = Vec::Zero(Mz_.padded_rows());
+  bu_ = Vec::Zero(Ku_.padded_rows());
+  bp_ = Vec::Zero(Mp_.padded_rows());
+}
+
+void Controller::reset() {
+  s1_.setZero();
+  s2_.setZero();
+}
+
+void Controller::reset(const Vec& zp) {
+  if (zp.size() != g_.na())
+    throw Error(ErrorCode::kShape, "controller state must have n + nd = " + std::to_string(g_.na()) +
+                                       " entries, got " + std::to_string(zp.size()));
+  if (!zp.allFinite()) throw Error(ErrorCode::kNotFinite, "controller state has NaN or Inf entries");
+  s1_.head(g_.na()) = zp;
+  s2_.setZero();
+}
+
+void Controller::step(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut) {
+  auto need = [](const Vec& v, long size, const char* name) {
+    if (v.size() != size)
+      throw Error(ErrorCode::kShape, std::string(name) + " must have " + std::to_string(size) +
+                                         " entries, got " + std::to_string(v.size()));
+  };
+  need(y, g_.p(), "y");
+  need(r_k, g_.r(), "r_k");
+  need(r_next, g_.r(), "r_next");
+  need(ut, g_.m(), "ut");
+  step_unchecked(y, r_k, r_next, ut);
+}
+
+void Controller::step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut) {
+  const long a = g_.na(), r = g_.r(), m = g_.m();
+  // Measurement update: z = zp + L (y - Ca zp).
+  s1_.tail(g_.p()) = y;
+  Mz_.apply(s1_.data(), bz_.data());
+  s2_.head(a) = bz_.head(a);
+  // Law (17).
+  s2_.segment(a, r) = r_next;
+  s2_.tail(r) = r_k;
+  Ku_.apply(s2_.data(), bu_.data());
+  ut = bu_.head(m);
+  // Time update with the real model (ERRATA E8): zp = Aa z + Ba ut.
+  s3_.head(a) = bz_.head(a);
+  s3_.tail(m) = ut;
+  Mp_.apply(s3_.data(), bp_.data());
+  s1_.head(a) = bp_.head(a);
+}
+
+}  // namespace mt

@@ -1,0 +1,243 @@
+#include "minimax_track/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "minimax_track/error.hpp"
+#include "minimax_track/linear_plant.hpp"
+
+namespace mt {
+
+namespace {
+
+std::string str(long v) { return std::to_string(v); }
+
+void check_series(const Series& s, const char* name, long rows, long cols, bool optional) {
+  if (optional && s.rows == 0) return;
+  if (s.rows != rows || s.cols != cols)
+    throw Error(ErrorCode::kShape, std::string(name) + " must have shape (" + str(rows) + ", " +
+                                       str(cols) + "), got (" + str(s.rows) + ", " + str(s.cols) +
+                                       ")");
+  if (rows > 0 && s.data == nullptr)
+    throw Error(ErrorCode::kShape, std::string(name) + " has no data");
+  const long count = rows * cols;
+  for (long i = 0; i < count; ++i)
+    if (!std::isfinite(s.data[i]))
+      throw Error(ErrorCode::kNotFinite, std::string(name) + " has a NaN or Inf entry at row " +
+                                             str(i / cols) + ", column " + str(i % cols));
+}
+
+void check_vec(const Vec& v, const char* name, long size) {
+  if (v.size() == 0) return;
+  if (v.size() != size)
+    throw Error(ErrorCode::kShape, std::string(name) + " must have " + str(size) +
+                                       " entries, got " + str(v.size()));
+  if (!v.allFinite()) throw Error(ErrorCode::kNotFinite, std::string(name) + " has NaN or Inf entries");
+}
+
+void copy_row(const double* src, long n, double* dst) { std::copy(src, src + n, dst); }
+
+}  // namespace
+
+void check_simulation(const PlantModel& model, const Mat& V, const ControllerGains& g,
+                      const SimInputs& in) {
+  g.validate();
+  const long n = model.n(), m = model.m(), nd = model.nd(), p = model.p(), r = model.r();
+  auto same = [](long a, long b, const std::string& what) {
+    if (a != b)
+      throw Error(ErrorCode::kShape, what + ": the plant model has " + str(a) +
+                                         ", the controller " + str(b));
+  };
+  if (n < 1) throw Error(ErrorCode::kShape, "the plant model must have at least one state");
+  same(m, g.m(), "inputs m");
+  same(p, g.p(), "measurements p");
+  same(r, g.r(), "tracking outputs r");
+  same(nd, g.nd, "disturbances nd");
+  if (V.rows() != p)
+    throw Error(ErrorCode::kShape, "V must have p = " + str(p) + " rows, got " + str(V.rows()));
+  if (!all_finite(V)) throw Error(ErrorCode::kNotFinite, "V has NaN or Inf entries");
+  const long nv = V.cols();
+  if (in.r.rows < 1)
+    throw Error(ErrorCode::kShape, "r must have N+1 >= 1 rows (r_0..r_N), got " + str(in.r.rows) +
+                                       " (N = " + str(in.r.rows - 1) + ")");
+  const long N = in.N();
+  check_series(in.r, "r", N + 1, r, false);
+  check_series(in.d, "d", N, nd, true);
+  check_series(in.w, "w", N, nd, true);
+  check_series(in.v, "v", N, nv, true);
+  if (in.w_noise.active() && in.w_noise.dim != nd)
+    throw Error(ErrorCode::kShape, "w noise must have dimension nd = " + str(nd) + ", got " +
+                                       str(in.w_noise.dim));
+  if (in.v_noise.active() && in.v_noise.dim != nv)
+    throw Error(ErrorCode::kShape, "v noise must have dimension nv = " + str(nv) + ", got " +
+                                       str(in.v_noise.dim));
+  if (in.w_noise.kind == Noise::Kind::kGaussian &&
+      (in.w_noise.factor.rows() != nd || in.w_noise.factor.cols() != nd))
+    throw Error(ErrorCode::kShape, "w noise factor must be nd x nd");
+  if (in.v_noise.kind == Noise::Kind::kGaussian &&
+      (in.v_noise.factor.rows() != nv || in.v_noise.factor.cols() != nv))
+    throw Error(ErrorCode::kShape, "v noise factor must be nv x nv");
+  if (in.w_noise.kind == Noise::Kind::kUniform && in.w_noise.bound.size() != nd)
+    throw Error(ErrorCode::kShape, "w noise bound must have nd entries");
+  if (in.v_noise.kind == Noise::Kind::kUniform && in.v_noise.bound.size() != nv)
+    throw Error(ErrorCode::kShape, "v noise bound must have nv entries");
+  in.d_frame.validate(n, nd);
+  check_vec(in.x0, "x0", n);
+  check_vec(in.z0, "xhat0", g.na());
+}
+
+ClosedLoop::ClosedLoop(const PlantModel& model, const Mat& V, const ControllerGains& gains)
+    : model_(model.clone()), V_(V), ctrl_(gains) {
+  const long n = model_->n(), nd = model_->nd(), p = model_->p(), r = model_->r();
+  const long m = model_->m(), nv = V_.cols();
+  if (const auto* lin = dynamic_cast<const LinearPlant*>(model_.get())) {
+    const Plant& pl = lin->plant();
+    linear_ = true;
+    Mat P(n, m + n + nd), M(p, n + nd + nv);
+    P << pl.B, pl.A, pl.G;
+    M << pl.C, pl.H, V_;
+    P_ = PackedMatrix(P);
+    M_ = PackedMatrix(M);
+    Cr_ = PackedMatrix(pl.Cr);
+    q_ = Vec::Zero(m + n + nd + nv);
+    bx_ = Vec::Zero(P_.padded_rows());
+    by_ = Vec::Zero(M_.padded_rows());
+    br_ = Vec::Zero(Cr_.padded_rows());
+  }
+  x_ = Vec::Zero(n);
+  xn_ = Vec::Zero(n);
+  dk_ = Vec::Zero(nd);
+  wk_ = Vec::Zero(nd);
+  dw_ = Vec::Zero(nd);
+  vk_ = Vec::Zero(nv);
+  sw_ = Vec::Zero(nd);
+  sv_ = Vec::Zero(nv);
+  y_ = Vec::Zero(p);
+  yr_ = Vec::Zero(r);
+  r0_ = Vec::Zero(r);
+  r1_ = Vec::Zero(r);
+  ut_ = Vec::Zero(m);
+  e_ = Vec::Zero(r);
+}
+
+void ClosedLoop::run(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
+                     MetricsAccumulator* metrics) {
+  if (linear_) run_impl<true>(in, seed, rec, metrics);
+  else run_impl<false>(in, seed, rec, metrics);
+}
+
+template <bool Linear>
+void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
+                          MetricsAccumulator* metrics) {
+  const PlantModel& pm = *model_;
+  const long n = pm.n(), nd = pm.nd(), p = pm.p(), r = pm.r(), m = pm.m();
+  const long nv = V_.cols(), na = ctrl_.gains().na();
+  const long N = in.N();
+  Rng rng_w(seed, 0), rng_v(seed, 1);
+
+  // Linear: x, dw, v live in q_ = [ut; x; dw; v]; otherwise in x_, dw_, vk_.
+  double* x = Linear ? q_.data() + m : x_.data();
+  double* dw = Linear ? q_.data() + m + n : dw_.data();
+  double* v = Linear ? q_.data() + m + n + nd : vk_.data();
+  auto track = [&]() {
+    if constexpr (Linear) {
+      Cr_.apply(q_.data() + m, br_.data());
+      yr_ = br_.head(r);
+    } else {
+      pm.track(x_, yr_);
+    }
+  };
+
+  if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
+  else std::fill(x, x + n, 0.0);
+  if (in.z0.size()) ctrl_.reset(in.z0); else ctrl_.reset();
+  const bool rotate = in.d_frame.enabled && !in.d.empty();
+
+  for (long k = 0; k < N; ++k) {
+    // Disturbances of this step, in the plant's frame.
+    if (in.d.empty()) dk_.setZero();
+    else if (rotate) in.d_frame.rotate(x, in.d.row(k), dk_.data(), nd);
+    else copy_row(in.d.row(k), nd, dk_.data());
+    if (in.w.empty()) wk_.setZero(); else copy_row(in.w.row(k), nd, wk_.data());
+    in.w_noise.add_sample(rng_w, wk_.data(), sw_);
+    for (long i = 0; i < nd; ++i) dw[i] = dk_(i) + wk_(i);
+    if (in.v.empty()) std::fill(v, v + nv, 0.0); else copy_row(in.v.row(k), nv, v);
+    in.v_noise.add_sample(rng_v, v, sv_);
+
+    // Measurement and tracking output of x_k.
+    if constexpr (Linear) {
+      M_.apply(q_.data() + m, by_.data());
+      y_ = by_.head(p);
+    } else {
+      pm.measure(x_, dw_, y_);
+      if (nv > 0) y_.noalias() += V_ * vk_;
+    }
+    track();
+    copy_row(in.r.row(k), r, r0_.data());
+    copy_row(in.r.row(k + 1), r, r1_.data());
+    if (rec.x) copy_row(x, n, rec.x + k * n);
+    if (rec.yr) copy_row(yr_.data(), r, rec.yr + k * r);
+    if (metrics) {
+      e_ = yr_ - r0_;
+      metrics->add(k, e_.data());
+    }
+
+    ctrl_.step_unchecked(y_, r0_, r1_, ut_);
+
+    if (rec.z) copy_row(ctrl_.estimate().data(), na, rec.z + k * na);
+    if (rec.u) copy_row(ut_.data(), m, rec.u + k * m);
+    if (rec.y) copy_row(y_.data(), p, rec.y + k * p);
+    if (rec.d) copy_row(dk_.data(), nd, rec.d + k * nd);
+    if (rec.w) copy_row(wk_.data(), nd, rec.w + k * nd);
+    if (rec.v) copy_row(v, nv, rec.v + k * nv);
+
+    if constexpr (Linear) {
+      q_.head(m) = ut_;
+      P_.apply(q_.data(), bx_.data());
+      q_.segment(m, n) = bx_.head(n);
+    } else {
+      pm.step(x_, ut_, dw_, xn_);
+      x_.swap(xn_);
+      x = x_.data();  // swap exchanged the buffers
+    }
+  }
+  track();
+  if (rec.x) copy_row(x, n, rec.x + N * n);
+  if (rec.yr) copy_row(yr_.data(), r, rec.yr + N * r);
+  if (metrics) {
+    copy_row(in.r.row(N), r, r0_.data());
+    e_ = yr_ - r0_;
+    metrics->add(N, e_.data());
+  }
+}
+
+SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
+                   std::uint64_t seed, const PlantModel* model, bool record_signals) {
+  plant.validate();
+  LinearPlant linear(plant);
+  const PlantModel& pm = model ? *model : static_cast<const PlantModel&>(linear);
+  check_simulation(pm, plant.V, gains, in);
+  const long N = in.N();
+  SimResult res;
+  res.x.resize(N + 1, pm.n());
+  res.yr.resize(N + 1, pm.r());
+  res.z.resize(N, gains.na());
+  res.u.resize(N, pm.m());
+  SimRecord rec{res.x.data(), res.z.data(), res.u.data(), res.yr.data()};
+  if (record_signals) {
+    res.y.resize(N, pm.p());
+    res.d.resize(N, pm.nd());
+    res.w.resize(N, pm.nd());
+    res.v.resize(N, plant.nv());
+    rec.y = res.y.data();
+    rec.d = res.d.data();
+    rec.w = res.w.data();
+    rec.v = res.v.data();
+  }
+  ClosedLoop loop(pm, plant.V, gains);
+  loop.run(in, seed, rec, nullptr);
+  return res;
+}
+
+}  // namespace mt

@@ -1,0 +1,124 @@
+"""The closed loop (plant (1), filter, law (17)) as one LTI system, for python-control.
+
+State ``s_k = [x_k; zp_k]`` (n + n + nd: plant state and the filter's prior estimate),
+input ``q_k = [r_{k+1}; r_k; d_k; w_k; v_k]`` (2 r + 2 nd + nv), outputs
+``[x_k; xhat_k; dhat_k; ut_k; yr_k; y_k]``. With ``z = (I - L Ca) zp + L y``::
+
+    y_k     = C x_k + H (d_k + w_k) + V v_k
+    ut_k    = -Kx xhat_k + Kd dhat_k + (Kr - KS2) r_{k+1} + KS2 r_k
+    x_{k+1} = A x_k + B ut_k + G (d_k + w_k)
+    zp_k+1  = Aa z_k + Ba ut_k
+
+This is the same loop as :func:`minimax_track.simulate.simulate` (without an earth-frame
+rotation or a nonlinear model), used to check it against ``control.forced_response``.
+"""
+
+import numpy as np
+
+from ._convert import as_series, as_vector
+from .controller import _core_plant, gains_for
+
+
+def closed_loop_matrices(plant, design):
+    """``(A, B, C, D)`` of the closed loop (see the module docstring), numpy arrays.
+
+    Returns
+    -------
+    A : (2n+nd, 2n+nd)
+    B : (2n+nd, 2r+2nd+nv)
+    C : (n + n + nd + m + r + p, 2n+nd)
+    D : (n + n + nd + m + r + p, 2r+2nd+nv)
+    """
+    pc = _core_plant(plant)
+    g = gains_for(plant, design)
+    A, Bp, G, Cr, Cm, H, V = (np.array(getattr(pc, k)) for k in "A B G Cr C H V".split())
+    Aa, Ba, Ca, L = np.array(g.Aa), np.array(g.Ba), np.array(g.Ca), np.array(g.L)
+    Kx, KS2, Kr, Kd = np.array(g.Kx), np.array(g.KS2), np.array(g.Kr), np.array(g.Kd)
+    n, nd, m, r, p, nv = A.shape[0], G.shape[1], Bp.shape[1], Cr.shape[0], Cm.shape[0], V.shape[1]
+    na = n + nd
+    nq = 2 * r + 2 * nd + nv
+    # Input blocks: columns of q.
+    i_r1, i_r0 = slice(0, r), slice(r, 2 * r)
+    i_d, i_w = slice(2 * r, 2 * r + nd), slice(2 * r + nd, 2 * r + 2 * nd)
+    i_v = slice(2 * r + 2 * nd, nq)
+    # y = Ys s + Yq q
+    Ys = np.hstack([Cm, np.zeros((p, na))])
+    Yq = np.zeros((p, nq))
+    Yq[:, i_d] = H
+    Yq[:, i_w] = H
+    Yq[:, i_v] = V
+    # z = zp + L (y - Ca zp)
+    Zs = L @ Ys + np.hstack([np.zeros((na, n)), np.eye(na) - L @ Ca])
+    Zq = L @ Yq
+    # ut = Kz z + (Kr - KS2) r1 + KS2 r0
+    Kz = np.hstack([-Kx, Kd])
+    Us = Kz @ Zs
+    Uq = Kz @ Zq
+    Uq[:, i_r1] += Kr - KS2
+    Uq[:, i_r0] += KS2
+    # Next state.
+    Acl = np.vstack([np.hstack([A, np.zeros((n, na))]) + Bp @ Us, Aa @ Zs + Ba @ Us])
+    Bx = Bp @ Uq
+    Bx[:, i_d] += G
+    Bx[:, i_w] += G
+    Bcl = np.vstack([Bx, Aa @ Zq + Ba @ Uq])
+    Xs = np.hstack([np.eye(n), np.zeros((n, na))])
+    Ccl = np.vstack([Xs, Zs, Us, Cr @ Xs, Ys])
+    Dcl = np.vstack([np.zeros((n, nq)), Zq, Uq, np.zeros((r, nq)), Yq])
+    return Acl, Bcl, Ccl, Dcl
+
+
+def closed_loop_statespace(plant, design, dt=None):
+    """The closed loop as a discrete-time ``control.StateSpace`` with named signals.
+
+    Inputs ``r_next[i]``, ``r[i]``, ``d[i]``, ``w[i]``, ``v[i]``; outputs ``x[i]``,
+    ``xhat[i]``, ``dhat[i]``, ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``.
+    ``dt`` defaults to the plant's sample time (True, "unspecified", when it has none).
+    """
+    import control
+
+    pc = _core_plant(plant)
+    n, nd, m, r, p, nv = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0],
+                          pc.C.shape[0], pc.V.shape[1])
+    A, B, C, D = closed_loop_matrices(plant, design)
+    if dt is None:
+        dt = getattr(plant, "dt", None) or True
+
+    def names(prefix, k):
+        return [f"{prefix}[{i}]" for i in range(k)]
+
+    return control.StateSpace(
+        A, B, C, D, dt,
+        inputs=names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd) + names("v", nv),
+        outputs=names("x", n) + names("xhat", n) + names("dhat", nd) + names("u", m)
+        + names("yr", r) + names("y", p),
+        states=names("x", n) + names("zp", n + nd))
+
+
+def forced_response_trajectories(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None):
+    """The trajectories of :func:`minimax_track.simulate.simulate` computed by
+    ``control.forced_response`` of :func:`closed_loop_statespace` (arrays only, no noise
+    sources). Returns a dict with ``x`` (N+1, n), ``xhat`` (N, n), ``dhat`` (N, nd),
+    ``u`` (N, m), ``yr`` (N+1, r), ``y`` (N, p)."""
+    import control
+
+    pc = _core_plant(plant)
+    n, nd, m, nr, p, nv = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0],
+                           pc.C.shape[0], pc.V.shape[1])
+    r_arr = as_series(r, "r", np.asarray(r).shape[0], nr)
+    N = r_arr.shape[0] - 1
+    sig = [np.zeros((N + 1, k)) for k in (nd, nd, nv)]
+    for arr, val, name, k in zip(sig, (d, w, v), "dwv", (nd, nd, nv)):
+        if val is not None:
+            arr[:N] = as_series(val, name, N, k)
+    r_next = np.vstack([r_arr[1:], r_arr[-1:]])  # the last row only feeds outputs we drop
+    U = np.hstack([r_next, r_arr] + sig).T
+    sys = closed_loop_statespace(plant, design, dt=1)
+    X0 = np.concatenate([np.zeros(n) if x0 is None else as_vector(x0, "x0", n),
+                         np.zeros(n + nd) if xhat0 is None else as_vector(xhat0, "xhat0", n + nd)])
+    resp = control.forced_response(sys, T=np.arange(N + 1), U=U, X0=X0)
+    Y = np.asarray(resp.outputs).reshape(-1, N + 1).T
+    cuts = np.cumsum([0, n, n, nd, m, nr, p])
+    parts = [Y[:, cuts[i]:cuts[i + 1]] for i in range(6)]
+    return {"x": parts[0], "xhat": parts[1][:N], "dhat": parts[2][:N], "u": parts[3][:N],
+            "yr": parts[4], "y": parts[5][:N]}

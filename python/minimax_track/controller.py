@@ -1,0 +1,144 @@
+"""The runtime controller: augmented filter (current-estimate form) and the final law (17).
+
+Per sample ``k``, with measurement ``y_k`` and references ``r_k``, ``r_{k+1}``::
+
+    z_k    = zp_k + L (y_k - Ca zp_k)          xhat_k = z_k[:n], dhat_k = z_k[n:]
+    ut_k   = -Kx xhat_k - KS2 (r_{k+1} - r_k) + Kr r_{k+1} + Kd dhat_k
+    zp_k+1 = Aa z_k + Ba ut_k
+
+with ``Aa = [[A, G], [0, I]]``, ``Ba = [B; 0]``, ``Ca = [C, H]`` built from the plant's ``A``
+(ERRATA E8), whatever model the filter gain was designed on. The work is done in C++;
+a step allocates nothing.
+"""
+
+import numpy as np
+
+from . import _core
+from ._convert import as_matrix, as_vector
+from .errors import InputError
+
+_GAIN_NAMES = ("Kx", "KS2", "Kr", "Kd", "L")
+
+
+def _core_plant(plant):
+    """The C++ plant of a :class:`minimax_track.Plant` (or a bound ``_core.Plant``)."""
+    core = getattr(plant, "_core", plant)
+    if not isinstance(core, _core.Plant):
+        raise InputError(f"plant must be a minimax_track.Plant, got {type(plant).__name__}")
+    return core
+
+
+def gains_for(plant, design):
+    """The C++ controller gains of ``design`` for ``plant``.
+
+    Parameters
+    ----------
+    plant : Plant
+        Plant of equation (1) with sizes n, m, nd, r, p.
+    design : object
+        Anything with attributes ``Kx`` (m, n), ``KS2`` (m, r), ``Kr`` (m, r), ``Kd`` (m, nd)
+        and ``L`` (n+nd, p) (a :class:`Design`, or a stand-in), or a ``_core.ControllerGains``.
+
+    Returns
+    -------
+    _core.ControllerGains
+
+    Raises
+    ------
+    InputError
+        On a missing attribute, a wrong shape or a non-finite entry.
+    """
+    if isinstance(design, _core.ControllerGains):
+        design.validate()
+        return design
+    if isinstance(design, Controller):
+        return design._core.gains
+    mats = []
+    for name in _GAIN_NAMES:
+        if not hasattr(design, name):
+            raise InputError(f"design has no attribute {name!r} (needs {', '.join(_GAIN_NAMES)})")
+        mats.append(as_matrix(getattr(design, name), name))
+    return _core.make_controller_gains(_core_plant(plant), *mats)
+
+
+class Controller:
+    """Runtime controller for one design (state: the prior estimate ``zp`` of ``[x; d]``).
+
+    Parameters
+    ----------
+    plant : Plant
+    design : object
+        With ``Kx``, ``KS2``, ``Kr``, ``Kd``, ``L`` (see :func:`gains_for`).
+
+    Attributes
+    ----------
+    state : (n+nd,) ndarray
+        Prior estimate used by the next :meth:`step` (settable).
+    estimate : (n+nd,) ndarray
+        Updated estimate ``z = [xhat; dhat]`` of the last step (zero before the first).
+    xhat : (n,) ndarray
+    dhat : (nd,) ndarray
+    """
+
+    def __init__(self, plant, design):
+        gains = gains_for(plant, design)
+        self._core = _core.Controller(gains)
+        self.n = int(gains.n)
+        self.nd = int(gains.nd)
+        self.m = int(gains.Ba.shape[1])
+        self.p = int(gains.Ca.shape[0])
+        self.r = int(gains.Kr.shape[1])
+
+    @property
+    def gains(self):
+        """The C++ gains (Aa, Ba, Ca, L, Kx, KS2, Kr, Kd)."""
+        return self._core.gains
+
+    def reset(self, zp=None):
+        """Set the prior estimate to ``zp`` ((n+nd,), default zero)."""
+        if zp is None:
+            self._core.reset()
+        else:
+            self._core.reset(self._vec(zp, "zp", self.n + self.nd))
+
+    @property
+    def state(self):
+        return np.array(self._core.state)
+
+    @state.setter
+    def state(self, zp):
+        self.reset(zp)
+
+    @property
+    def estimate(self):
+        return np.array(self._core.estimate)
+
+    @property
+    def xhat(self):
+        return self.estimate[: self.n]
+
+    @property
+    def dhat(self):
+        return self.estimate[self.n:]
+
+    def step(self, y, r, r_next):
+        """One sample: measurement ``y`` (p,), references ``r`` = r_k and ``r_next`` = r_{k+1}
+        (r,) each. Returns the input ``ut`` (m,) and advances the state."""
+        return self._core.step(self._vec(y, "y", self.p), self._vec(r, "r", self.r),
+                               self._vec(r_next, "r_next", self.r))
+
+    @staticmethod
+    def _vec(value, name, size):
+        v = as_vector(value, name, size)
+        if not np.all(np.isfinite(v)):
+            raise InputError(f"{name} has NaN or Inf entries")
+        return v
+
+    def __repr__(self):
+        return f"Controller(n={self.n}, nd={self.nd}, m={self.m}, p={self.p}, r={self.r})"
+
+
+def controller_for(plant, design):
+    """The runtime :class:`Controller` of ``design`` for ``plant`` (what ``Design.controller()``
+    returns). ``design`` needs ``Kx``, ``KS2``, ``Kr``, ``Kd``, ``L``."""
+    return Controller(plant, design)

@@ -1,0 +1,119 @@
+"""Monte Carlo runs of the closed loop: many seeded noise realisations, optionally for
+several designs, on C++ threads with the GIL released.
+
+Realisation i uses the noise seed ``realisation_seed(seed, i)`` for every design (common
+random numbers), so designs are compared on the same noise, ``simulate(...,
+seed=realisation_seed(seed, i))`` reproduces a realisation, and the results are identical
+for any number of threads.
+"""
+
+import os
+
+import numpy as np
+
+from . import _core
+from .controller import gains_for
+from .errors import InputError
+from .metrics import Metrics, resolve_window
+from .signals import _seed, realisation_seed
+from .simulate import _prepare
+
+
+class MonteCarloResult:
+    """Stacked results. Shapes carry a leading ``(D,)`` axis only when a list of designs
+    was given; R is the number of realisations.
+
+    Attributes
+    ----------
+    rms, max, steady_state : ([D,] R, r) ndarray
+        Tracking-error metrics per run and tracking output (see :mod:`minimax_track.metrics`).
+    metrics : Metrics
+        The three above with their windows.
+    seeds : (R,) list of int
+        Noise seed of each realisation.
+    t : (N+1,) ndarray
+    x : ([D,] R, N+1, n) ndarray, only with ``trajectories=True`` (else None)
+    xhat : ([D,] R, N, n) ndarray
+    dhat : ([D,] R, N, nd) ndarray
+    u : ([D,] R, N, m) ndarray
+    yr, e : ([D,] R, N+1, r) ndarray
+    """
+
+    def __init__(self, raw, lead, R, N, n, r_arr, dt, windows, seeds):
+        shape = lead + (R,)
+        nr = r_arr.shape[1]
+        self.rms = raw["rms"].reshape(shape + (nr,))
+        self.max = raw["max"].reshape(shape + (nr,))
+        self.steady_state = raw["steady_state"].reshape(shape + (nr,))
+        self.metrics = Metrics(self.rms, self.max, self.steady_state, *windows)
+        self.seeds = seeds
+        self.N = N
+        self.t = np.arange(N + 1) * (dt if dt else 1.0)
+        self.x = self.xhat = self.dhat = self.u = self.yr = self.e = None
+        if "x" in raw:
+            self.x = raw["x"].reshape(shape + (N + 1, -1))
+            z = raw["z"].reshape(shape + (N, -1))
+            self.xhat = z[..., :n]
+            self.dhat = z[..., n:]
+            self.u = raw["u"].reshape(shape + (N, -1))
+            self.yr = raw["yr"].reshape(shape + (N + 1, nr))
+            self.e = self.yr - r_arr
+
+    def __repr__(self):
+        return f"MonteCarloResult(shape={self.rms.shape}, N={self.N}, trajectories={self.x is not None})"
+
+
+def _count(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise InputError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, model=None, *,
+                realisations=100, N=None, d_frame=None, seed=0, threads=None,
+                trajectories=False, window=None, steady_window=None):
+    """Run ``realisations`` seeded noise realisations of the closed loop (per design).
+
+    Parameters
+    ----------
+    plant, r, d, w, v, x0, xhat0, model, N, d_frame
+        As in :func:`minimax_track.simulate.simulate`. ``w`` and ``v`` are normally noise
+        sources (GaussianNoise / UniformNoise), drawn anew for each realisation; arrays are
+        shared by all realisations.
+    design : object or list of objects
+        A design (``Kx``, ``KS2``, ``Kr``, ``Kd``, ``L``) or a list of designs for the same
+        plant; a list adds a leading axis to every result.
+    realisations : int
+        Number R of noise realisations (>= 1).
+    seed : int
+        Base seed; realisation i uses ``realisation_seed(seed, i)``.
+    threads : int, optional
+        Worker threads (default ``os.cpu_count()``). Results do not depend on it.
+    trajectories : bool
+        Keep the stacked trajectories (memory D R N (n + ...) doubles), else metrics only.
+    window, steady_window : None, (start, stop) or slice
+        Rows of e for RMS/max and for the steady-state error (see
+        :func:`minimax_track.metrics.tracking_metrics`).
+
+    Returns
+    -------
+    MonteCarloResult
+    """
+    many = isinstance(design, (list, tuple))
+    designs = list(design) if many else [design]
+    if not designs:
+        raise InputError("design list is empty")
+    gains = [gains_for(plant, g) for g in designs]
+    kwargs, r_arr = _prepare(plant, gains[0], r, d, w, v, x0, xhat0, model, N, d_frame)
+    R = _count(realisations, "realisations", 1)
+    nthreads = _count((os.cpu_count() or 1) if threads is None else threads, "threads", 1)
+    steps = r_arr.shape[0] - 1
+    win = resolve_window(window, steps + 1)
+    steady = resolve_window(steady_window, steps + 1, default="tail")
+    base = _seed(seed)
+    raw = _core.monte_carlo(designs=gains, realisations=R, seed=base, threads=nthreads,
+                            trajectories=bool(trajectories), window=win, steady=steady, **kwargs)
+    seeds = [realisation_seed(base, i) for i in range(R)]
+    lead = (len(gains),) if many else ()
+    return MonteCarloResult(raw, lead, R, steps, int(gains[0].n), r_arr,
+                            getattr(plant, "dt", None), (win, steady), seeds)

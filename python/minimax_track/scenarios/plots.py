@@ -1,0 +1,219 @@
+"""Figures of the quadrotor scenario (PNG, matplotlib's Agg canvas; pyplot is not used, so
+importing this module changes no global backend).
+
+* :func:`plot_references` — the paper's Fig. 1: the four references and their tracking.
+* :func:`plot_errors` — Fig. 2: the tracking errors.
+* :func:`plot_trajectory` — Fig. 3: the spatial trajectory against the reference spiral
+  (3-D, and the top view where the deviations are visible).
+* :func:`plot_estimators` — beyond the paper: the velocity errors of the estimator variants.
+
+Every function takes a :class:`~minimax_track.scenarios.quadrotor_spiral.Comparison` and a
+path, and returns the path. Styles: colour = stochastic wind (red without w, magenta with w,
+as in the paper), line style = plant (solid linear model, dashed nonlinear), reference blue.
+"""
+
+import numpy as np
+
+from .quadrotor_spiral import reference_trajectory, spatial_trajectory
+
+_STYLE = {
+    "linear": dict(color="tab:red", ls="-", label="linear model, without w"),
+    "linear+w": dict(color="m", ls="-", label="linear model, with w"),
+    "nonlinear": dict(color="darkred", ls="--", label="nonlinear model, without w"),
+    "nonlinear+w": dict(color="orchid", ls="--", label="nonlinear model, with w"),
+}
+_REF = dict(color="tab:blue", lw=2.4, alpha=0.55, label="reference")
+_MAIN = tuple(_STYLE)
+
+
+def _figure(w, h):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(w, h), dpi=110, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _runs(comp, names=_MAIN):
+    return [(n, comp.results[n]) for n in names if comp.results.get(n) is not None]
+
+
+def _settled_ylim(ax, series, skip=12):
+    """Scale the y axis to the settled part of the series (after the first 1/skip of the
+    run) so the start-up step does not squash the rest; returns the most extreme value left
+    off scale, or None."""
+    settled = np.concatenate([s[len(s) // skip:] for s in series])
+    full = np.concatenate(series)
+    settled, full = settled[np.isfinite(settled)], full[np.isfinite(full)]
+    if not settled.size:
+        return None
+    lo, hi = np.min(settled), np.max(settled)
+    pad = 0.15 * max(hi - lo, 1e-9)
+    ylo, yhi = min(lo - pad, -pad), max(hi + pad, pad)
+    ax.set_ylim(ylo, yhi)
+    out = full[(full < ylo) | (full > yhi)]
+    return float(out[np.argmax(np.abs(out))]) if out.size else None
+
+
+def _legend(fig, axes, ncol=4):
+    """One legend for the figure, below the axes (labels de-duplicated)."""
+    seen = {}
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncol=ncol,
+               fontsize=8, frameon=False)
+
+
+def _save(fig, path):
+    fig.savefig(path)
+    return path
+
+
+def _subtitle(comp):
+    s = comp.settings
+    g = comp.design_info["A"]["gamma"]
+    return (f"gamma = {g:.4f} (ours), filter designed on A with Qx on the body rates; "
+            f"sensor noise on; seed {s['seed']}")
+
+
+def plot_references(comp, path):
+    """Fig. 1: u, v, psi and altitude against their references (time in s)."""
+    fig = _figure(10, 7.5)
+    axes = fig.subplots(2, 2, sharex=True).ravel()
+    runs = _runs(comp)
+    t, r = runs[0][1].t, runs[0][1].r
+    spec = [(0, "forward velocity u", "m/s", 1.0), (1, "lateral velocity v", "m/s", 1.0),
+            (2, "azimuth (yaw) psi", "deg", 180 / np.pi), (3, "altitude h = -Z", "m", -1.0)]
+    for ax, (j, title, unit, scale) in zip(axes, spec):
+        ax.plot(t, scale * r[:, j], **_REF)
+        for name, res in runs:
+            ax.plot(res.t, scale * res.yr[:, j], lw=1.0, **_STYLE[name])
+        ax.set_title(title)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+    # v: scale to the settled part (its start-up swing would squash it); u keeps its step.
+    lo_v = min(np.min(res.yr[len(t) // 10:, 1]) for _, res in runs)
+    hi_v = max(np.max(res.yr[len(t) // 10:, 1]) for _, res in runs)
+    pad = max(0.02, 0.3 * (hi_v - lo_v))
+    axes[1].set_ylim(lo_v - pad, hi_v + pad)
+    for ax in axes[2:]:
+        ax.set_xlabel("time (s)")
+    _legend(fig, axes)
+    fig.suptitle("Ascending spiral: references and their tracking (the paper's Fig. 1)\n"
+                 + _subtitle(comp), fontsize=10)
+    return _save(fig, path)
+
+
+def plot_errors(comp, path):
+    """Fig. 2: the tracking errors (true outputs minus references)."""
+    fig = _figure(10, 7.5)
+    axes = fig.subplots(2, 2, sharex=True).ravel()
+    runs = _runs(comp)
+    spec = [(0, "u error", "cm/s", 100.0), (1, "v error", "cm/s", 100.0),
+            (2, "azimuth error", "deg", 180 / np.pi), (3, "altitude error h - h_ref", "cm", -100.0)]
+    for ax, (j, title, unit, scale) in zip(axes, spec):
+        series = []
+        for name, res in runs:
+            ej = scale * res.e[:, j]
+            ax.plot(res.t, ej, lw=0.9, **_STYLE[name])
+            series.append(ej)
+        ax.axhline(0.0, color="k", lw=0.6)
+        out = _settled_ylim(ax, series)
+        if out is not None:
+            title += f" (start-up off scale, to {out:+.3g} {unit})"
+        if j == 3:
+            ax.axhspan(-1, 1, color="0.85", zorder=0, label="paper: within +-1 cm")
+        if j == 2:
+            ax.axhline(-0.11, color="0.4", lw=1, ls=":", label="paper: about -0.11 deg")
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+    for ax in axes[2:]:
+        ax.set_xlabel("time (s)")
+    _legend(fig, axes)
+    fig.suptitle("Reference tracking errors (the paper's Fig. 2); without and with w nearly coincide "
+                 "(the sensor noise dominates, see the table)\n" + _subtitle(comp), fontsize=10)
+    return _save(fig, path)
+
+
+def plot_trajectory(comp, path):
+    """Fig. 3: the flown path against the reference spiral, in 3-D and from above."""
+    fig = _figure(12, 5.8)
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(1, 2, 2)
+    runs = _runs(comp)
+    res0 = runs[0][1]
+    dt = float(res0.t[1] - res0.t[0])
+    ref = reference_trajectory(res0.r, dt)
+    # 3-D axes: east (Y) to the right, north (X) into the page, altitude up.
+    ax3.plot(ref[:, 1], ref[:, 0], ref[:, 2], **_REF)
+    ax2.plot(ref[:, 1], ref[:, 0], **_REF)
+    for name, res in runs:
+        p = spatial_trajectory(res.x, dt)
+        st = dict(_STYLE[name])
+        ax3.plot(p[:, 1], p[:, 0], p[:, 2], lw=1.0, **st)
+        ax2.plot(p[:, 1], p[:, 0], lw=1.0, **st)
+    ax3.scatter([0], [0], [0], color="k", s=15)
+    ax3.set_xlabel("east Y (m)")
+    ax3.set_ylabel("north X (m)")
+    ax3.set_zlabel("altitude h (m)")
+    ax3.set_title("3-D trajectory", fontsize=10)
+    ax3.view_init(elev=22, azim=-60)
+    ax2.plot([0], [0], "ko", ms=4, label="start")
+    ax2.set_aspect("equal", adjustable="datalim")
+    ax2.set_xlabel("east Y (m)")
+    ax2.set_ylabel("north X (m)")
+    ax2.set_title("top view (horizontal position = integral of R_EB [u v w]')", fontsize=10)
+    ax2.grid(alpha=0.3)
+    _legend(fig, [ax2], ncol=6)
+    fig.suptitle("Spatial trajectories of the quadrotor (the paper's Fig. 3)\n" + _subtitle(comp),
+                 fontsize=10)
+    return _save(fig, path)
+
+
+_EST = (("", "filter on A, Qx on rates (ours)", "tab:green", "-"),
+        ("phi: ", "filter on phi (paper literal, E8)", "tab:orange", "-"),
+        ("Qx=0: ", "filter on A, Qx = 0 (paper's weights)", "0.35", ":"))
+
+
+def plot_estimators(comp, path):
+    """Beyond the paper: u and v tracking errors of the estimator variants, with w."""
+    fig = _figure(11, 6.5)
+    axes = fig.subplots(2, 2, sharex=True)
+    for col, plant in enumerate(("linear+w", "nonlinear+w")):
+        for row, (j, name) in enumerate(((0, "u"), (1, "v"))):
+            ax = axes[row, col]
+            series = []
+            for prefix, label, color, ls in _EST:
+                res = comp.results.get(prefix + plant)
+                if res is None:
+                    continue
+                ax.plot(res.t, 100 * res.e[:, j], color=color, ls=ls, lw=0.9, label=label)
+                series.append(100 * res.e[:, j])
+            ax.axhline(0.0, color="k", lw=0.6)
+            title = f"{name} error, {plant.replace('+w', '')} model, with w"
+            out = _settled_ylim(ax, series) if series else None
+            if out is not None:
+                title += f" (start-up off scale, to {out:+.3g} cm/s)"
+            ax.set_title(title, fontsize=10)
+            ax.set_ylabel("cm/s")
+            ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("time (s)")
+    _legend(fig, axes, ncol=3)
+    fig.suptitle("Estimator variants (ERRATA E8) and the filter's process noise Qx on the body rates",
+                 fontsize=10)
+    return _save(fig, path)
+
+
+def save_figures(comp, out_dir, prefix="quadrotor_"):
+    """All figures into ``out_dir``; returns the list of paths written."""
+    import os
+    os.makedirs(out_dir, exist_ok=True)
+    paths = [plot_references(comp, os.path.join(out_dir, prefix + "references.png")),
+             plot_errors(comp, os.path.join(out_dir, prefix + "errors.png")),
+             plot_trajectory(comp, os.path.join(out_dir, prefix + "trajectory.png"))]
+    if any(k.startswith("phi: ") or k.startswith("Qx=0: ") for k in comp.results):
+        paths.append(plot_estimators(comp, os.path.join(out_dir, prefix + "estimators.png")))
+    return paths

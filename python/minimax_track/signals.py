@@ -1,0 +1,168 @@
+"""Signals for simulations: references and disturbances (constant, step, ramp, sinusoid),
+seeded noise sources, and the earth-frame disturbance rotated into the body frame.
+
+Deterministic generators return ``(rows, k)`` float arrays sampled at ``t_j = j dt``,
+``j = 0..rows-1``. For :func:`minimax_track.simulate.simulate` a reference has ``N+1``
+rows and a disturbance ``N`` rows.
+
+Noise sources (:class:`GaussianNoise`, :class:`UniformNoise`) are drawn inside the C++
+loop from a seeded portable generator; :meth:`GaussianNoise.samples` gives the same numbers
+as an array (w uses stream 0, v stream 1).
+"""
+
+import numpy as np
+
+from . import _core
+from ._convert import as_matrix, as_vector
+from .errors import InputError
+
+
+def _rows(rows):
+    if isinstance(rows, bool) or not isinstance(rows, (int, np.integer)) or rows < 0:
+        raise InputError(f"rows must be an integer >= 0, got {rows!r}")
+    return int(rows)
+
+
+def _vec(value, name):
+    v = np.atleast_1d(np.asarray(value, dtype=float)).reshape(-1)
+    if not np.all(np.isfinite(v)):
+        raise InputError(f"{name} has NaN or Inf entries")
+    return v
+
+
+def _time(rows, dt):
+    dt = float(dt)
+    if not (dt > 0 and np.isfinite(dt)):
+        raise InputError(f"dt must be positive and finite, got {dt}")
+    return np.arange(_rows(rows)) * dt
+
+
+def constant(value, rows):
+    """``value`` (k,) repeated: (rows, k)."""
+    v = _vec(value, "value")
+    return np.tile(v, (_rows(rows), 1))
+
+
+def step(value, rows, at=0.0, before=0.0, dt=1.0):
+    """``before`` for ``t < at``, ``value`` from ``t >= at``: (rows, k)."""
+    v, b = np.broadcast_arrays(_vec(value, "value"), _vec(before, "before"))
+    t = _time(rows, dt)[:, None]
+    return np.where(t >= float(at), v, b).astype(float)
+
+
+def ramp(slope, rows, offset=0.0, start=0.0, dt=1.0):
+    """``offset + slope * max(t - start, 0)``: (rows, k)."""
+    s, o = np.broadcast_arrays(_vec(slope, "slope"), _vec(offset, "offset"))
+    t = _time(rows, dt)[:, None]
+    return o + s * np.maximum(t - float(start), 0.0)
+
+
+def sinusoid(amplitude, rows, period, phase=0.0, offset=0.0, dt=1.0):
+    """``offset + amplitude * sin(2 pi t / period + phase)``: (rows, k)."""
+    a, p, ph, o = np.broadcast_arrays(_vec(amplitude, "amplitude"), _vec(period, "period"),
+                                      _vec(phase, "phase"), _vec(offset, "offset"))
+    if np.any(p <= 0):
+        raise InputError(f"period must be positive, got {p}")
+    t = _time(rows, dt)[:, None]
+    return o + a * np.sin(2 * np.pi * t / p + ph)
+
+
+class _Noise:
+    """Base of the noise sources: wraps a ``_core.Noise``."""
+
+    _core = None
+
+    @property
+    def dim(self):
+        """Dimension of a sample."""
+        return int(self._core.dim)
+
+    def samples(self, rows, seed=0, stream=0):
+        """``rows`` samples, (rows, dim), from the generator seeded with (seed, stream): the
+        numbers the simulator adds to w (stream 0) or v (stream 1) with that seed."""
+        return _core.noise_samples(self._core, _rows(rows), _seed(seed), int(stream))
+
+
+class GaussianNoise(_Noise):
+    """Zero-mean Gaussian noise with covariance ``cov`` (dim, dim), symmetric positive
+    semidefinite (a singular covariance is allowed). A sample is ``F n`` with
+    ``F F' = cov`` from the eigendecomposition and ``n`` standard normal."""
+
+    def __init__(self, cov):
+        self.cov = as_matrix(cov, "cov")
+        self._core = _core.Noise.gaussian(self.cov)
+
+    def __repr__(self):
+        return f"GaussianNoise(dim={self.dim})"
+
+
+class UniformNoise(_Noise):
+    """Independent uniform components on ``[-bound_i, bound_i]``; ``bound`` (dim,) >= 0."""
+
+    def __init__(self, bound):
+        self.bound = as_vector(bound, "bound")
+        self._core = _core.Noise.uniform(self.bound)
+
+    def __repr__(self):
+        return f"UniformNoise(dim={self.dim})"
+
+
+def _seed(seed):
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0 or seed >= 2**64:
+        raise InputError(f"seed must be an integer in [0, 2**64), got {seed!r}")
+    return int(seed)
+
+
+def realisation_seed(seed, i):
+    """The noise seed of Monte Carlo realisation ``i`` for base ``seed``: ``simulate(...,
+    seed=realisation_seed(seed, i))`` reproduces that realisation."""
+    if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or i < 0:
+        raise InputError(f"i must be an integer >= 0, got {i!r}")
+    return int(_core.realisation_seed(_seed(seed), int(i)))
+
+
+class EarthFrame:
+    """A disturbance given in the earth frame, rotated into the body frame by the plant's
+    current attitude inside the simulation loop: ``d_body = R' d_earth`` with
+    ``R = Rz(psi) Ry(theta) Rx(phi)`` (ZYX, body to earth).
+
+    Parameters
+    ----------
+    psi : int
+        State index of the yaw angle.
+    theta, phi : int, optional
+        State indices of pitch and roll; None means zero (yaw-only rotation).
+    offset : int
+        The rotated vector is ``d[offset:offset+3]``; other entries pass unchanged.
+    """
+
+    def __init__(self, psi, theta=None, phi=None, offset=0):
+        core = _core.EarthFrame()
+        core.enabled = True
+        core.psi = self._index(psi, "psi")
+        core.theta = -1 if theta is None else self._index(theta, "theta")
+        core.phi = -1 if phi is None else self._index(phi, "phi")
+        core.offset = self._index(offset, "offset")
+        self._core = core
+        self.psi, self.theta, self.phi, self.offset = psi, theta, phi, offset
+
+    @staticmethod
+    def _index(value, name):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise InputError(f"{name} must be a state index >= 0, got {value!r}")
+        return int(value)
+
+    def rotate(self, x, d_earth):
+        """``d_body`` (nd,) for state ``x`` (n,) and ``d_earth`` (nd,)."""
+        return self._core.rotate(as_vector(x, "x"), as_vector(d_earth, "d_earth"))
+
+    def __repr__(self):
+        return f"EarthFrame(psi={self.psi}, theta={self.theta}, phi={self.phi}, offset={self.offset})"
+
+
+def _no_frame():
+    return _core.EarthFrame()
+
+
+def _no_noise():
+    return _core.Noise()

@@ -1,0 +1,232 @@
+"""Closed-loop simulation of the plant of equation (1) (or another plant model) with the
+runtime controller, in C++.
+
+Time convention, for k = 0..N-1::
+
+    y_k     = C x_k + H (d_k + w_k) + V v_k
+    ut_k    = controller(y_k, r_k, r_{k+1})      (filter update, law (17), time update)
+    x_{k+1} = A x_k + B ut_k + G (d_k + w_k)
+
+``r`` has N+1 rows r_0..r_N, ``d``, ``w`` and ``v`` have N rows. With a nonlinear ``model``
+the same loop runs ``y_k = h(x_k, d_k + w_k) + V v_k``, ``x_{k+1} = f(x_k, ut_k, d_k + w_k)``.
+"""
+
+import numpy as np
+
+from . import _core
+from ._convert import as_vector
+from .controller import _core_plant, gains_for
+from .errors import InputError
+from .metrics import tracking_metrics
+from .signals import EarthFrame, _Noise, _no_frame, _no_noise, _seed
+
+
+class SimulationResult:
+    """Trajectories of one closed-loop run (numpy arrays).
+
+    Attributes
+    ----------
+    t : (N+1,) ndarray
+        Sample times ``k dt`` (``dt`` of the plant; 1 when the plant has none).
+    x : (N+1, n) ndarray
+        Plant state x_0..x_N (the model's state when a model was simulated).
+    xhat : (N, n) ndarray
+        Updated state estimate used at step k (after the measurement update).
+    dhat : (N, nd) ndarray
+        Updated disturbance estimate used at step k.
+    u : (N, m) ndarray
+        Control input ut_k.
+    yr : (N+1, r) ndarray
+        Tracking output yr_k, k = 0..N.
+    e : (N+1, r) ndarray
+        Tracking error ``yr - r``.
+    r : (N+1, r) ndarray
+        The reference used.
+    y : (N, p) ndarray or None
+        Measurement y_k, noise included (only with ``record_signals=True``).
+    d : (N, nd) ndarray or None
+        Deterministic disturbance d_k in the plant's frame, after an earth-frame rotation
+        (only with ``record_signals=True``).
+    w : (N, nd) ndarray or None
+        Stochastic disturbance w_k applied, given samples plus generated noise (only with
+        ``record_signals=True``).
+    v : (N, nv) ndarray or None
+        Measurement noise v_k applied (only with ``record_signals=True``).
+    N : int
+        Number of steps.
+    """
+
+    def __init__(self, raw, r, n, dt):
+        z = raw["z"]
+        self.N = r.shape[0] - 1
+        self.t = np.arange(self.N + 1) * (dt if dt else 1.0)
+        self.x = raw["x"]
+        self.xhat = z[:, :n]
+        self.dhat = z[:, n:]
+        self.u = raw["u"]
+        self.yr = raw["yr"]
+        self.r = r
+        self.e = self.yr - r
+        self.y = raw.get("y")
+        self.d = raw.get("d")
+        self.w = raw.get("w")
+        self.v = raw.get("v")
+
+    def metrics(self, window=None, steady_window=None):
+        """:func:`minimax_track.metrics.tracking_metrics` of ``e``."""
+        return tracking_metrics(self.e, window, steady_window)
+
+    def __repr__(self):
+        return (f"SimulationResult(N={self.N}, n={self.x.shape[1]}, m={self.u.shape[1]}, "
+                f"r={self.yr.shape[1]})")
+
+
+def _model_core(model):
+    if model is None:
+        return None
+    if isinstance(model, _core.PlantModel):
+        return model
+    inner = getattr(model, "_core", None)
+    if isinstance(inner, _core.PlantModel):
+        return inner
+    raise InputError(f"model must be a bound PlantModel (C++), got {type(model).__name__}")
+
+
+def _steps(N):
+    if isinstance(N, bool) or not isinstance(N, (int, np.integer)):
+        raise InputError(f"N must be an integer, got {N!r}")
+    if N < 0:
+        raise InputError(f"N must be >= 0, got {N}")
+    return int(N)
+
+
+def _infer_N(r, nr, N):
+    """N from the reference (N+1 rows) or from the argument when r is a constant."""
+    if N is not None:
+        return _steps(N)
+    arr = np.asarray(r, dtype=float) if not isinstance(r, np.ndarray) else r
+    if arr.ndim == 2:
+        if arr.shape[0] < 1:
+            raise InputError(f"r must have N+1 >= 1 rows, got shape {arr.shape}")
+        return arr.shape[0] - 1
+    if arr.ndim == 1 and nr == 1 and arr.size != 1:
+        if arr.size < 1:
+            raise InputError("r must have N+1 >= 1 samples, got 0")
+        return arr.size - 1
+    raise InputError("r is a constant: give the number of steps N")
+
+
+def _signal(value, name, rows, cols, allow_noise):
+    """(array, noise) for a disturbance or noise argument."""
+    if value is None:
+        return np.zeros((0, cols)), _no_noise()
+    if isinstance(value, _Noise):
+        if not allow_noise:
+            raise InputError(f"{name} cannot be a noise source")
+        if value.dim != cols:
+            raise InputError(f"{name} noise must have dimension {cols}, got {value.dim}")
+        return np.zeros((0, cols)), value._core
+    return _series(value, name, rows, cols), _no_noise()
+
+
+def _prepare(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
+    """Keyword arguments of _core.simulate / _core.monte_carlo, and the reference array."""
+    core_plant = _core_plant(plant)
+    pm = _model_core(model)
+    n_model = pm.n if pm is not None else core_plant.A.shape[0]
+    nr, nd, nv = core_plant.Cr.shape[0], core_plant.G.shape[1], core_plant.V.shape[1]
+    if pm is not None and (pm.r, pm.nd) != (nr, nd):
+        raise InputError(f"model has r={pm.r}, nd={pm.nd}; the plant r={nr}, nd={nd}")
+    steps = _infer_N(r, nr, N)
+    r_arr = _series(r, "r", steps + 1, nr)
+    d_arr, _ = _signal(d, "d", steps, nd, allow_noise=False)
+    w_arr, w_noise = _signal(w, "w", steps, nd, allow_noise=True)
+    v_arr, v_noise = _signal(v, "v", steps, nv, allow_noise=True)
+    if d_frame is None:
+        frame = _no_frame()
+    elif isinstance(d_frame, EarthFrame):
+        frame = d_frame._core
+    else:
+        raise InputError(f"d_frame must be a signals.EarthFrame, got {type(d_frame).__name__}")
+    na = int(gains.n + gains.nd)
+    x0v = np.zeros(0) if x0 is None else _finite(as_vector(x0, "x0", n_model), "x0")
+    z0v = np.zeros(0) if xhat0 is None else _finite(as_vector(xhat0, "xhat0", na), "xhat0")
+    kwargs = dict(plant=core_plant, r=r_arr, d=d_arr, w=w_arr, v=v_arr, w_noise=w_noise,
+                  v_noise=v_noise, d_frame=frame, x0=x0v, z0=z0v, model=pm)
+    return kwargs, r_arr
+
+
+def _series(value, name, rows, cols):
+    """As _convert.as_series, without copying float64 C-contiguous arrays; finiteness is
+    checked by the C++ core (which names the row and column)."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be numeric: {exc}") from None
+    if arr.ndim <= 1 and arr.size == cols:
+        arr = np.broadcast_to(arr.reshape(1, cols), (rows, cols))
+    elif arr.ndim == 1 and cols == 1 and arr.size == rows:
+        arr = arr.reshape(rows, 1)
+    if arr.shape != (rows, cols):
+        raise InputError(f"{name} must have shape ({rows}, {cols}), got {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _finite(v, name):
+    if not np.all(np.isfinite(v)):
+        raise InputError(f"{name} has NaN or Inf entries")
+    return v
+
+
+def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, model=None, *,
+             N=None, d_frame=None, seed=0, record_signals=False):
+    """Run the closed loop of ``plant`` and ``design`` for N steps.
+
+    Parameters
+    ----------
+    plant : Plant
+        Plant of equation (1) (sizes n, m, nd, r, p, nv).
+    design : object
+        With ``Kx`` (m, n), ``KS2`` (m, r), ``Kr`` (m, r), ``Kd`` (m, nd), ``L`` (n+nd, p):
+        a :class:`Design` or a stand-in.
+    r : (N+1, r) array_like, or (r,) constant with ``N`` given
+        Reference r_0..r_N.
+    d : (N, nd) array_like, or (nd,) constant, optional
+        Deterministic disturbance (default zero); in the earth frame when ``d_frame`` is set.
+    w : (N, nd) array_like, (nd,) constant, GaussianNoise or UniformNoise, optional
+        Stochastic disturbance, entering state and measurement with d.
+    v : (N, nv) array_like, (nv,) constant, GaussianNoise or UniformNoise, optional
+        Measurement noise (enters through V).
+    x0 : (n,) array_like, optional
+        Initial plant state (default zero; the model's n when ``model`` is given).
+    xhat0 : (n+nd,) array_like, optional
+        Prior estimate of ``[x_0; d_0]`` (default zero).
+    model : PlantModel, optional
+        A C++ plant model (e.g. the nonlinear quadrotor) simulated instead of the linear
+        plant; its m, nd, p, r must match; ``V`` of ``plant`` adds the measurement noise.
+    N : int, optional
+        Number of steps, needed only when ``r`` is a constant.
+    d_frame : signals.EarthFrame, optional
+        ``d`` is fixed in the earth frame and rotated into the body frame by the current
+        state (d_k = R(x_k)' d_earth_k).
+    seed : int
+        Seed of the generated noise (w: stream 0, v: stream 1).
+    record_signals : bool
+        Also return the applied signals ``y``, ``d``, ``w``, ``v`` (more memory and time).
+
+    Returns
+    -------
+    SimulationResult
+        ``t`` (N+1,), ``x`` (N+1, n), ``xhat`` (N, n), ``dhat`` (N, nd), ``u`` (N, m),
+        ``yr`` (N+1, r), ``e`` (N+1, r); ``y``, ``d``, ``w``, ``v`` with ``record_signals``.
+
+    Raises
+    ------
+    InputError
+        On wrong shapes, NaN/Inf, negative N, bad indices.
+    """
+    gains = gains_for(plant, design)
+    kwargs, r_arr = _prepare(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame)
+    raw = _core.simulate(gains=gains, seed=_seed(seed), record_signals=bool(record_signals),
+                         **kwargs)
+    return SimulationResult(raw, r_arr, int(gains.n), getattr(plant, "dt", None))

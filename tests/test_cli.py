@@ -1,0 +1,87 @@
+"""The ``minimax-track`` command: the quadrotor job writes its files (with and without
+plots), ``python -m minimax_track`` runs, and ``study`` is forwarded (or fails clearly)."""
+
+import csv
+import json
+import os
+import subprocess
+import sys
+import types
+
+import pytest
+
+from minimax_track import cli
+
+PNGS = ("quadrotor_references.png", "quadrotor_errors.png", "quadrotor_trajectory.png",
+        "quadrotor_estimators.png")
+
+
+def _check_results(out, runs):
+    with open(os.path.join(out, "quadrotor_results.json")) as fh:
+        res = json.load(fh)
+    assert [r["run"] for r in res["runs"]] == runs
+    assert res["paper"]["gamma"] == 3.2825
+    a = res["designs"]["A"]
+    assert a["gamma"] > 0 and {m["states"][0] for m in a["marginal_modes"]} == {"u", "v"}
+    assert a["estimator_radius"] == pytest.approx(1.0, abs=1e-6)
+    with open(os.path.join(out, "quadrotor_runs.csv")) as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["run"] for r in rows] == runs
+    assert float(rows[0]["gamma"]) == pytest.approx(a["gamma"])
+    with open(os.path.join(out, "quadrotor_table.txt")) as fh:
+        assert "3.2825" in fh.read()
+
+
+def test_quadrotor_no_plots(tmp_path, capsys):
+    out = str(tmp_path / "res")
+    rc = cli.main(["quadrotor", "--out", out, "--duration", "2", "--no-plots", "--seed", "3",
+                   "--no-nonlinear", "--no-variants"])
+    assert rc == 0
+    captured = capsys.readouterr()
+    assert "paper" in captured.out and "gamma" in captured.out  # the table on stdout
+    assert "[2/3] run 'linear'" in captured.err  # progress on stderr
+    _check_results(out, ["linear", "linear+w"])
+    assert not any(f.endswith(".png") for f in os.listdir(out))
+
+
+def test_quadrotor_with_plots(tmp_path):
+    out = str(tmp_path / "res")
+    assert cli.main(["quadrotor", "--out", out, "--duration", "3", "--quiet"]) == 0
+    from minimax_track.scenarios.quadrotor_spiral import RUNS
+    _check_results(out, [r[0] for r in RUNS])
+    for name in PNGS:
+        with open(os.path.join(out, name), "rb") as fh:
+            data = fh.read()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
+
+
+def test_bad_arguments(capsys):
+    assert cli.main(["quadrotor", "--duration", "0", "--no-plots"]) == 2
+    assert "--duration" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli.main([])  # a subcommand is required
+
+
+def test_python_dash_m(tmp_path):
+    out = str(tmp_path / "res")
+    proc = subprocess.run(
+        [sys.executable, "-m", "minimax_track", "quadrotor", "--out", out, "--duration", "1",
+         "--no-plots", "--no-nonlinear", "--no-variants"],
+        capture_output=True, text=True, timeout=120, env=os.environ.copy())
+    assert proc.returncode == 0, proc.stderr
+    assert "azimuth error" in proc.stdout
+    assert os.path.exists(os.path.join(out, "quadrotor_results.json"))
+
+
+def test_study_is_forwarded(monkeypatch):
+    seen = []
+    fake_cli = types.SimpleNamespace(main=lambda argv: seen.append(argv) or 0)
+    monkeypatch.setitem(sys.modules, "minimax_track.study", types.SimpleNamespace(cli=fake_cli))
+    assert cli.main(["study", "conf.toml", "--workers", "2"]) == 0
+    assert seen == [["conf.toml", "--workers", "2"]]
+
+
+def test_study_missing_module(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "minimax_track.study", None)  # import fails
+    assert cli.main(["study", "x.toml"]) == 2
+    assert "not available" in capsys.readouterr().err

@@ -1,0 +1,61 @@
+"""The closed loop as a control.StateSpace: control.forced_response gives the trajectories
+of mt.simulate to rounding, and the closed-loop spectrum separates (ERRATA E8)."""
+
+import numpy as np
+import pytest
+
+control = pytest.importorskip("control")
+
+from minimax_track.closed_loop import (closed_loop_matrices, closed_loop_statespace,  # noqa: E402
+                                       forced_response_trajectories)
+from minimax_track.simulate import simulate  # noqa: E402
+from test_simulate_support import augmented, random_plant, real_design, stand_in  # noqa: E402
+
+
+def check_same(plant, des, N=300, seed=0):
+    rng = np.random.default_rng(seed)
+    s = dict(r=rng.standard_normal((N + 1, plant.r)), d=rng.standard_normal((N, plant.nd)),
+             w=0.1 * rng.standard_normal((N, plant.nd)), v=0.1 * rng.standard_normal((N, plant.nv)),
+             x0=rng.standard_normal(plant.n), xhat0=rng.standard_normal(plant.n + plant.nd))
+    sim = simulate(plant, des, record_signals=True, **s)
+    ref = forced_response_trajectories(plant, des, **s)
+    # Different summation order (fused closed-loop matrices): rounding only. The loop is
+    # stable, so errors do not grow; measured ~1e-15 relative, 1e-12 leaves a margin of 1000.
+    for key in ("x", "xhat", "dhat", "u", "yr", "y"):
+        got = getattr(sim, key)
+        assert got.shape == ref[key].shape, key
+        scale = 1 + np.abs(ref[key]).max()
+        np.testing.assert_allclose(got, ref[key], rtol=0, atol=1e-12 * scale, err_msg=key)
+
+
+def test_forced_response_matches_simulate_stand_in():
+    plant = random_plant(seed=4, n=5, m=2, nd=2, r=2, p=5, nv=6)  # V V' > 0
+    check_same(plant, stand_in(plant))
+
+
+def test_forced_response_matches_simulate_real_design():
+    plant = random_plant()
+    check_same(plant, real_design(plant))
+
+
+def test_statespace_signals():
+    plant = random_plant()
+    sys = closed_loop_statespace(plant, stand_in(plant))
+    n, nd = plant.n, plant.nd
+    assert sys.nstates == 2 * n + nd
+    assert sys.ninputs == 2 * plant.r + 2 * nd + plant.nv
+    assert sys.input_labels[:2] == ["r_next[0]", "r_next[1]"]
+    assert "dhat[1]" in sys.output_labels
+    assert sys.isdtime()
+
+
+def test_closed_loop_spectrum_separates():
+    # eig = eig(A - B Kx) U eig(Aa (I - L Ca)): the estimator error runs on A (ERRATA E8).
+    plant = random_plant()
+    des = stand_in(plant)
+    Acl = closed_loop_matrices(plant, des)[0]
+    Aa, Ca = augmented(plant)
+    expect = np.concatenate([np.linalg.eigvals(plant.A - plant.B @ des.Kx),
+                             np.linalg.eigvals(Aa @ (np.eye(plant.n + plant.nd) - des.L @ Ca))])
+    got = np.linalg.eigvals(Acl)
+    assert np.abs(np.sort_complex(got) - np.sort_complex(expect)).max() < 1e-8

@@ -1,0 +1,103 @@
+"""mt.monte_carlo: reproducibility by seed and across thread counts, agreement with
+simulate, several designs, metrics-only mode, bad input."""
+
+import numpy as np
+import pytest
+
+from minimax_track.errors import InputError
+from minimax_track.metrics import tracking_metrics
+from minimax_track.monte_carlo import monte_carlo
+from minimax_track.signals import GaussianNoise, UniformNoise, realisation_seed
+from minimax_track.simulate import simulate
+from test_simulate_support import random_plant, stand_in
+
+
+@pytest.fixture
+def setup():
+    plant = random_plant()
+    des = stand_in(plant)
+    N = 120
+    rng = np.random.default_rng(2)
+    kw = dict(r=rng.standard_normal((N + 1, plant.r)), d=rng.standard_normal((N, plant.nd)),
+              w=GaussianNoise(0.05 * np.eye(plant.nd)), v=UniformNoise(0.1 * np.ones(plant.nv)),
+              x0=rng.standard_normal(plant.n))
+    return plant, des, kw
+
+
+def test_identical_for_any_thread_count(setup):
+    plant, des, kw = setup
+    runs = [monte_carlo(plant, des, realisations=13, seed=9, threads=t, trajectories=True, **kw)
+            for t in (1, 2, 3, 8)]
+    for other in runs[1:]:
+        np.testing.assert_array_equal(other.x, runs[0].x)
+        np.testing.assert_array_equal(other.u, runs[0].u)
+        np.testing.assert_array_equal(other.rms, runs[0].rms)
+        np.testing.assert_array_equal(other.steady_state, runs[0].steady_state)
+
+
+def test_realisation_equals_simulate(setup):
+    plant, des, kw = setup
+    mc = monte_carlo(plant, des, realisations=5, seed=4, threads=2, trajectories=True, **kw)
+    assert mc.x.shape == (5, 121, plant.n) and mc.xhat.shape == (5, 120, plant.n)
+    assert mc.dhat.shape == (5, 120, plant.nd) and mc.u.shape == (5, 120, plant.m)
+    assert mc.e.shape == (5, 121, plant.r) and mc.rms.shape == (5, plant.r)
+    for i in (0, 3):
+        assert mc.seeds[i] == realisation_seed(4, i)
+        sim = simulate(plant, des, seed=realisation_seed(4, i), **kw)
+        np.testing.assert_array_equal(mc.x[i], sim.x)
+        np.testing.assert_array_equal(mc.xhat[i], sim.xhat)
+        np.testing.assert_array_equal(mc.u[i], sim.u)
+        np.testing.assert_array_equal(mc.e[i], sim.e)
+    # Realisations differ from each other (the noise is drawn anew).
+    assert np.abs(mc.x[0] - mc.x[1]).max() > 1e-3
+
+
+def test_metrics_match_trajectories(setup):
+    plant, des, kw = setup
+    win, steady = (10, 100), (-30, None)
+    full = monte_carlo(plant, des, realisations=4, trajectories=True, window=win,
+                       steady_window=steady, **kw)
+    lean = monte_carlo(plant, des, realisations=4, window=win, steady_window=steady, **kw)
+    assert lean.x is None and lean.e is None
+    np.testing.assert_array_equal(lean.rms, full.rms)
+    for i in range(4):
+        m = tracking_metrics(full.e[i], win, steady)
+        np.testing.assert_allclose(full.rms[i], m.rms, rtol=1e-14)
+        np.testing.assert_allclose(full.max[i], m.max, rtol=0)
+        np.testing.assert_allclose(full.steady_state[i], m.steady_state, rtol=1e-13, atol=1e-15)
+    assert lean.metrics.window == (10, 100) and lean.metrics.steady_window == (91, 121)
+
+
+def test_several_designs_share_the_noise(setup):
+    plant, des, kw = setup
+    other = stand_in(plant, seed=7, qw=1.0)
+    both = monte_carlo(plant, [des, other], realisations=3, trajectories=True, **kw)
+    assert both.rms.shape == (2, 3, plant.r) and both.x.shape == (2, 3, 121, plant.n)
+    alone = monte_carlo(plant, other, realisations=3, trajectories=True, **kw)
+    np.testing.assert_array_equal(both.x[1], alone.x)
+    assert np.abs(both.x[0] - both.x[1]).max() > 1e-6
+
+
+def test_seed_changes_results(setup):
+    plant, des, kw = setup
+    a = monte_carlo(plant, des, realisations=3, seed=1, **kw)
+    b = monte_carlo(plant, des, realisations=3, seed=1, **kw)
+    c = monte_carlo(plant, des, realisations=3, seed=2, **kw)
+    np.testing.assert_array_equal(a.rms, b.rms)
+    assert np.abs(a.rms - c.rms).max() > 1e-6
+
+
+@pytest.mark.parametrize("bad", [
+    dict(realisations=0), dict(realisations=2.5), dict(threads=0), dict(seed=-3),
+    dict(window=(50, 40)), dict(steady_window=(200, None)), dict(design=[]),
+    dict(N=-1), dict(x0=np.zeros(2)),
+])
+def test_bad_input(setup, bad):
+    plant, des, kw = setup
+    kw = dict(kw)
+    design = bad.pop("design", des)
+    if "N" in bad:
+        kw["r"] = np.zeros(plant.r)
+    kw.update(bad)
+    with pytest.raises(InputError):
+        monte_carlo(plant, design, **kw)
