@@ -35,10 +35,14 @@ def as_vector(value, name, size=None):
     return arr
 
 
-def as_series(value, name, rows, cols):
-    """A (rows, cols) float64 array of a signal over time; a constant vector is repeated."""
+def as_series(value, name, rows, cols, check_finite=True):
+    """A (rows, cols) float64 array of a signal over time; a constant vector is repeated.
+
+    A float64 C-contiguous input is not copied. ``check_finite=False`` leaves the NaN/Inf
+    check to the caller (the simulator's C++ core names the offending row and column).
+    """
     try:
-        arr = np.array(value, dtype=float)
+        arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be numeric: {exc}") from None
     if arr.ndim <= 1 and arr.size == cols:
@@ -47,6 +51,6 @@ def as_series(value, name, rows, cols):
         arr = arr.reshape(rows, 1)
     if arr.shape != (rows, cols):
         raise InputError(f"{name} must have shape ({rows}, {cols}), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if check_finite and not np.all(np.isfinite(arr)):
         raise InputError(f"{name} has {int(np.sum(~np.isfinite(arr)))} NaN or Inf entries")
     return np.ascontiguousarray(arr, dtype=float)

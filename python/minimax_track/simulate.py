@@ -14,7 +14,7 @@ the same loop runs ``y_k = h(x_k, d_k + w_k) + V v_k``, ``x_{k+1} = f(x_k, ut_k,
 import numpy as np
 
 from . import _core
-from ._convert import as_vector
+from ._convert import as_series, as_vector
 from .controller import _core_plant, gains_for
 from .errors import InputError
 from .metrics import tracking_metrics
@@ -157,19 +157,7 @@ def _prepare(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
 
 
 def _series(value, name, rows, cols):
-    """As _convert.as_series, without copying float64 C-contiguous arrays; finiteness is
-    checked by the C++ core (which names the row and column)."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be numeric: {exc}") from None
-    if arr.ndim <= 1 and arr.size == cols:
-        arr = np.broadcast_to(arr.reshape(1, cols), (rows, cols))
-    elif arr.ndim == 1 and cols == 1 and arr.size == rows:
-        arr = arr.reshape(rows, 1)
-    if arr.shape != (rows, cols):
-        raise InputError(f"{name} must have shape ({rows}, {cols}), got {arr.shape}")
-    return np.ascontiguousarray(arr)
+    return as_series(value, name, rows, cols, check_finite=False)
 
 
 def _finite(v, name):
