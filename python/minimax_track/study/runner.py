@@ -1,0 +1,397 @@
+"""Running a study: points to rows, on local threads or processes, or on a Dask cluster.
+
+Every arriving row goes to the :class:`~minimax_track.study.store.ResultStore` at once (or
+after ``flush_interval`` seconds), so a study killed at any moment resumes with only the
+points that have no stored row. On Dask, a worker that dies has its points rescheduled by
+the scheduler (``distributed.scheduler.allowed-failures``); a point that cannot be run
+(e.g. ``KilledWorker``) gets ``status="lost"`` in the returned table and is NOT stored, so
+the next run retries it.
+"""
+
+import concurrent.futures as cf
+import os
+import threading
+import time
+import warnings
+
+import pandas as pd
+import pyarrow as pa
+
+from ..errors import InputError
+from .function import function_name
+from .rows import evaluate, tidy
+from .space import Space, _as_space, unique_points
+from .store import ResultStore
+
+EXECUTORS = ("threads", "processes", "serial")
+
+
+class _Progress:
+    """tqdm bar on a terminal (``progress=None``: only when stderr is a TTY)."""
+
+    def __init__(self, total, initial, progress, desc):
+        self.bar = None
+        if progress is False:
+            return
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:  # tqdm is optional (the study extra)
+            return
+        # disable=None is tqdm's "off when not a terminal"
+        self.bar = tqdm(total=total, initial=initial, desc=desc, unit="pt", smoothing=0.1,
+                        dynamic_ncols=True, disable=None if progress is None else False)
+        self.errors = 0
+
+    def update(self, row):
+        if self.bar is None:
+            return
+        if row.get("status") != "ok":
+            self.errors += 1
+            self.bar.set_postfix(errors=self.errors, refresh=False)
+        self.bar.update(1)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+class _Sink:
+    """Collects rows; a writer thread stores them behind the computation.
+
+    Rows that arrive while a part is being written go into the next part, so the parts
+    grow by themselves when points are fast (a write costs a few milliseconds) and a
+    slow point is on disk within milliseconds of arriving. ``flush_interval`` > 0 also
+    waits that long between writes (fewer, larger parts)."""
+
+    def __init__(self, store, flush_interval, progress):
+        self.store, self.interval, self.progress = store, float(flush_interval), progress
+        self.rows, self.buffer = {}, []
+        self.error = None
+        self._cond = threading.Condition()
+        self._closing = False
+        self._thread = None
+        if store is not None:
+            self._thread = threading.Thread(target=self._writer, name="mt-study-writer",
+                                            daemon=True)
+            self._thread.start()
+
+    def add(self, row):
+        self.rows[row["point_id"]] = row
+        if self.store is not None and row.get("status") != "lost":
+            with self._cond:
+                self._raise()
+                self.buffer.append(row)
+                self._cond.notify()
+        self.progress.update(row)
+
+    def _raise(self):
+        if self.error is not None:
+            raise self.error
+
+    def _writer(self):
+        last = 0.0
+        while True:
+            with self._cond:
+                while not self.buffer and not self._closing:
+                    self._cond.wait()
+                if not self.buffer and self._closing:
+                    return
+                wait = last + self.interval - time.monotonic()
+                if wait > 0 and not self._closing:
+                    self._cond.wait(wait)
+                batch, self.buffer = self.buffer, []
+            try:
+                self.store.write(batch)
+            except BaseException as exc:  # noqa: BLE001 -- re-raised in the main thread
+                self.error = exc
+                return
+            last = time.monotonic()
+
+    def close(self):
+        """Write what is buffered and stop the writer (also on KeyboardInterrupt)."""
+        if self._thread is not None:
+            with self._cond:
+                self._closing = True
+                self._cond.notify()
+            self._thread.join()
+            self._thread = None
+            if self.buffer and self.error is None:  # the writer stopped on an error
+                self.store.write(self.buffer)
+                self.buffer = []
+            self._raise()
+
+
+def _lost(pid, params, exc):
+    row = {"status": "lost", "error_type": type(exc).__name__, "error_message": str(exc)}
+    row.update(params)
+    row["point_id"] = pid
+    return row
+
+
+def _window(n):
+    return max(4, 4 * n)
+
+
+def _run_serial(fn, todo, sink):
+    for pid, params in todo:
+        sink.add(evaluate(fn, params, pid))
+
+
+def _run_pool(make_pool, workers, fn, todo, sink, retries):
+    """A bounded sliding window of futures on a concurrent.futures pool. A broken process
+    pool (a worker killed) is replaced and its points resubmitted up to ``retries`` times."""
+    queue = list(reversed(todo))
+    attempts = {}
+    pool = make_pool()
+    pending = {}
+    try:
+        while queue or pending:
+            while queue and len(pending) < _window(workers):
+                pid, params = queue.pop()
+                try:
+                    pending[pool.submit(evaluate, fn, params, pid)] = (pid, params)
+                except cf.BrokenExecutor:
+                    queue.append((pid, params))
+                    break
+            if not pending:  # the pool broke before anything was accepted
+                pool.shutdown(wait=False, cancel_futures=True)
+                pool = make_pool()
+                continue
+            done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+            broken = False
+            for fut in done:
+                pid, params = pending.pop(fut)
+                try:
+                    sink.add(fut.result())
+                except cf.BrokenExecutor as exc:
+                    broken = True
+                    attempts[pid] = attempts.get(pid, 0) + 1
+                    if attempts[pid] > retries:
+                        sink.add(_lost(pid, params, exc))
+                    else:
+                        queue.append((pid, params))
+            if broken:
+                for fut, item in pending.items():
+                    fut.cancel()
+                    queue.append(item)
+                pending.clear()
+                pool.shutdown(wait=False, cancel_futures=True)
+                pool = make_pool()
+    finally:
+        for fut in pending:
+            fut.cancel()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _run_dask(client, fn, todo, sink, retries):
+    from distributed import as_completed
+
+    nthreads = sum(client.nthreads().values()) or 1
+    queue = list(reversed(todo))
+    outstanding = {}  # key -> (future, point id, params)
+
+    def submit():
+        pid, params = queue.pop()
+        # pure=False and a random key: two studies never share a result; retries re-run a
+        # task whose worker raised outside the point function
+        fut = client.submit(evaluate, fn, params, pid, pure=False, retries=retries,
+                            key=f"mt-point-{pid}-{os.urandom(4).hex()}")
+        outstanding[fut.key] = (fut, pid, params)
+        return fut
+
+    ac = as_completed([submit() for _ in range(min(len(queue), _window(nthreads)))])
+    try:
+        for fut in ac:
+            _, pid, params = outstanding.pop(fut.key)
+            try:
+                row = fut.result()
+            except Exception as exc:  # noqa: BLE001 -- KilledWorker, cancelled, ...
+                row = _lost(pid, params, exc)
+            fut.release()
+            sink.add(row)
+            if queue:
+                ac.add(submit())
+    finally:
+        if outstanding:  # interrupted: do not leave the cluster computing for nobody
+            client.cancel([f for f, _, _ in outstanding.values()])
+
+
+def _dask_client(client):
+    """(client, owned) for a Client or a scheduler address."""
+    if isinstance(client, str):
+        from distributed import Client
+        return Client(client), True
+    if not hasattr(client, "submit") or not hasattr(client, "nthreads"):
+        raise InputError(f"client must be a distributed.Client or a scheduler address, "
+                         f"got {type(client).__name__}")
+    return client, False
+
+
+def _table(rows, ids, names):
+    """The result DataFrame: one row per id, in ``ids`` order, through Arrow so that fresh
+    rows and rows read back from Parquet have the same dtypes."""
+    present = [rows[i] for i in ids if i in rows]
+    if not present:
+        return pd.DataFrame(columns=list(names) + ["status", "point_id"])
+    table = pa.Table.from_pandas(pd.DataFrame(present), preserve_index=False)
+    return tidy(table.to_pandas(), names)
+
+
+def run_study(fn, space, *, out=None, workers=None, executor="threads", client=None,
+              resume=True, retry_errors=False, progress=None, flush_interval=0.0,
+              retries=2, compact=True, desc="study"):
+    """Evaluate ``fn(**point)`` at every point of ``space``; one row per point.
+
+    Parameters
+    ----------
+    fn : callable
+        Point function ``fn(**params) -> dict`` of numbers, strings, booleans, small arrays
+        (flattened to ``name[i]``) or nested dicts (``outer.inner``). It must be
+        deterministic in its parameters (a point may run twice after a worker dies) and
+        picklable for ``executor="processes"`` and Dask (module-level, or a
+        :class:`~minimax_track.study.function.FunctionRef`). An exception it raises is
+        recorded in the point's row (``status="error"``, ``error_type``,
+        ``error_message``), never stops the study.
+    space : Space, list of dicts or dict
+        The points (see :mod:`minimax_track.study.space`); duplicates run once.
+    out : str or os.PathLike, optional
+        Result directory (Parquet parts, see :mod:`~minimax_track.study.store`). Without
+        it the results live only in the returned table.
+    workers : int, optional
+        Local workers (default ``os.cpu_count()``); ignored with ``client``.
+    executor : {"threads", "processes", "serial"}
+        Local engine. Threads suffice for the C++ design and simulation (they release the
+        GIL); "processes" (multiprocessing's default start method) for point functions
+        that spend their time in Python. "serial", and "threads" with one worker, run the
+        points in the calling thread.
+        Point functions calling ``monte_carlo`` should pass ``threads=1`` to avoid
+        ``workers x cpu_count`` threads.
+    client : distributed.Client or str, optional
+        Run on this Dask cluster (a client or a scheduler address such as
+        ``"tcp://host:8786"``) instead of locally.
+    resume : bool
+        Skip points already stored in ``out`` (default True).
+    retry_errors : bool
+        On resume, run again the points stored with ``status="error"``.
+    progress : bool, optional
+        tqdm bar: None (default) on a terminal only, True always, False never.
+    flush_interval : float
+        Least seconds between writes to ``out``. With 0 (default) a writer thread stores
+        the rows as they arrive, those arriving during a write in the next part; a kill
+        loses at most the rows of the write in progress (a few ms). Larger values make
+        fewer, larger parts.
+    retries : int
+        Re-runs of a point whose worker broke (local process pool) or raised outside the
+        point function (Dask ``retries``). Dead Dask workers are handled by the scheduler.
+    compact : bool
+        Merge the Parquet parts into one when the study completes.
+    desc : str
+        Label of the progress bar.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per point, in the order of ``space``: the parameters, ``status`` ("ok",
+        "error", or "lost" when it could not be run), the point function's values (e.g.
+        ``gamma``, checks, metrics), ``error_type``, ``error_message`` (``error_code``),
+        ``warnings``, and ``point_id``, ``elapsed_s``, ``host``, ``pid``.
+    """
+    space = _as_space(space) if not isinstance(space, Space) else space
+    points = unique_points(space.points())
+    names = list(dict.fromkeys(k for _, p in points for k in p))
+    ids = [pid for pid, _ in points]
+    if executor not in EXECUTORS:
+        raise InputError(f"executor must be one of {EXECUTORS}, got {executor!r}")
+    nworkers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if nworkers < 1:
+        raise InputError(f"workers must be >= 1, got {workers!r}")
+    if not callable(fn):
+        raise InputError(f"the point function must be callable, got {type(fn).__name__}")
+
+    store = None if out is None else ResultStore(out)
+    rows = {}
+    if store is not None:
+        meta = store.read_meta()
+        name = function_name(fn)
+        if meta and meta.get("function") not in (None, name):
+            warnings.warn(f"{store.path}: stored results come from {meta.get('function')!r}, "
+                          f"now running {name!r}; stored points are reused", RuntimeWarning,
+                          stacklevel=2)
+        store.write_meta({"function": name, "parameters": names, "points": len(points)})
+        if resume:
+            stored = store.read()
+            if len(stored):
+                keep = stored if not retry_errors else stored[stored["status"] == "ok"]
+                wanted = set(ids)
+                for rec in keep.to_dict("records"):
+                    if rec["point_id"] in wanted:
+                        rows[rec["point_id"]] = rec
+    todo = [(pid, p) for pid, p in points if pid not in rows]
+
+    bar = _Progress(len(points), len(points) - len(todo), progress, desc)
+    sink = _Sink(store, flush_interval, bar)
+    sink.rows.update(rows)
+    finished = False
+    try:
+        if not todo:
+            pass
+        elif client is not None:
+            dask_client, owned = _dask_client(client)
+            try:
+                _run_dask(dask_client, fn, todo, sink, int(retries))
+            finally:
+                if owned:
+                    dask_client.close()
+        elif executor == "serial" or nworkers == 1 and executor == "threads":
+            _run_serial(fn, todo, sink)
+        elif executor == "threads":
+            _run_pool(lambda: cf.ThreadPoolExecutor(nworkers, thread_name_prefix="mt-study"),
+                      nworkers, fn, todo, sink, int(retries))
+        else:
+            _run_pool(lambda: cf.ProcessPoolExecutor(nworkers), nworkers, fn, todo, sink,
+                      int(retries))
+        finished = True
+    finally:
+        sink.close()  # also on KeyboardInterrupt: what has arrived is kept
+        bar.close()
+    if store is not None and compact and finished:
+        store.compact()
+    return _table(sink.rows, ids, names)
+
+
+class Study:
+    """A point function and a parameter space, with run options (see :func:`run_study`).
+
+    ``Study(fn, space, out="s.parquet").run()`` -> DataFrame; ``.pending()`` lists the
+    points without a stored row; ``.results()`` reads what is stored.
+    """
+
+    def __init__(self, fn, space, **options):
+        self.fn = fn
+        self.space = _as_space(space) if not isinstance(space, Space) else space
+        self.options = options
+
+    def run(self, **overrides):
+        return run_study(self.fn, self.space, **{**self.options, **overrides})
+
+    def points(self):
+        return self.space.points()
+
+    def pending(self):
+        """``[(point_id, point), ...]`` not yet stored in ``out`` (all without ``out``)."""
+        points = unique_points(self.space.points())
+        out = self.options.get("out")
+        if out is None or not os.path.isdir(out):
+            return points
+        done = ResultStore(out).done_ids(include_errors=not self.options.get("retry_errors", False))
+        return [(pid, p) for pid, p in points if pid not in done]
+
+    def results(self):
+        """The stored rows (all of them, also of points no longer in the space)."""
+        out = self.options.get("out")
+        if out is None:
+            raise InputError("this study has no out= directory")
+        return ResultStore(out).read()
+
+    def __repr__(self):
+        return f"Study({function_name(self.fn)}, {len(self.space)} points)"

@@ -1,0 +1,277 @@
+"""Parameter studies (minimax_track.study): spaces, TOML, local vs Dask, failures, resume."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+pd = pytest.importorskip("pandas")
+pytest.importorskip("pyarrow")
+
+import minimax_track as mt  # noqa: E402
+from minimax_track.signals import GaussianNoise  # noqa: E402
+from minimax_track.simulate import simulate  # noqa: E402
+from minimax_track.study import (  # noqa: E402
+    Choice, Fixed, FunctionRef, Grid, Integers, LogUniform, RandomSample, ResultStore, Uniform,
+    design_row, metrics_row, point_id, run_study)
+from minimax_track.study import config as study_config  # noqa: E402
+from minimax_track.study.cli import main as cli_main  # noqa: E402
+
+from conftest import default_weights, random_plant  # noqa: E402
+
+# columns that legitimately differ between two runs of the same points
+_RUN_COLUMNS = ["elapsed_s", "host", "pid"]
+
+
+def _same_table(a, b):
+    pd.testing.assert_frame_equal(a.drop(columns=_RUN_COLUMNS), b.drop(columns=_RUN_COLUMNS))
+
+
+# -- the point function of the design tests: a real design and simulation -----------------
+
+_PLANT = random_plant(1)
+
+
+def design_point(rd, seed, gamma_max=1e8):
+    """Design on the random plant with Rd scaled, then a noisy step response."""
+    d = mt.design(_PLANT, default_weights(_PLANT, rd=rd), gamma_max=gamma_max)
+    res = simulate(_PLANT, d, np.ones(_PLANT.r), w=GaussianNoise(1e-2 * np.eye(_PLANT.nd)),
+                   N=200, seed=seed)
+    return {**design_row(d), **metrics_row(res)}
+
+
+# -- spaces ------------------------------------------------------------------------------
+
+def test_grid_is_the_full_product_with_the_last_axis_fastest():
+    pts = Grid(a=[1, 2], b=["x", "y", "z"]).points()
+    assert pts == [{"a": 1, "b": "x"}, {"a": 1, "b": "y"}, {"a": 1, "b": "z"},
+                   {"a": 2, "b": "x"}, {"a": 2, "b": "y"}, {"a": 2, "b": "z"}]
+    assert len(Grid(a=[1, 2]) * Grid(c=np.arange(3)) * Fixed(k=0.5)) == 6
+
+
+def test_point_id_is_stable_and_order_free():
+    # a literal: ids must not change between versions, or stored studies stop resuming
+    assert point_id({"a": 1, "b": 0.5}) == "2e76599baa1e42fd"
+    assert point_id({"b": 0.5, "a": 1}) == point_id({"a": 1, "b": 0.5})
+    assert point_id({"a": np.int64(1), "b": np.float64(0.5)}) == point_id({"a": 1, "b": 0.5})
+    assert point_id({"a": 1.0}) != point_id({"a": 1})  # an int and a float are different points
+
+
+def test_random_sample_is_seeded_and_in_range():
+    dists = dict(x=Uniform(-1, 2), s=LogUniform(0.1, 10), k=Integers(1, 3), c=Choice(["p", "q"]))
+    a = RandomSample(200, seed=7, **dists).points()
+    assert a == RandomSample(200, seed=7, **dists).points()
+    assert a != RandomSample(200, seed=8, **dists).points()
+    x, s, k = (np.array([p[n] for p in a]) for n in "xsk")
+    assert x.min() >= -1 and x.max() < 2 and s.min() >= 0.1 and s.max() < 10
+    assert set(k) == {1, 2, 3} and {p["c"] for p in a} == {"p", "q"}  # 200 draws hit every value
+    # log-uniform: about half the draws below the geometric mean 1 (binomial sd 7 of 200)
+    assert 60 < np.sum(s < 1.0) < 140
+    # a parameter added at the end leaves the earlier ones unchanged
+    more = RandomSample(200, seed=7, **dists, extra=Uniform(0, 1)).points()
+    assert [{n: p[n] for n in dists} for p in more] == a
+
+
+def test_product_of_spaces_sharing_a_name_is_refused():
+    with pytest.raises(ValueError, match="sharing"):
+        Grid(a=[1]) * Grid(a=[2])
+
+
+def test_toml_ranges_and_errors(tmp_path):
+    mod = tmp_path / "pf.py"
+    mod.write_text("def f(**kw):\n    return {'n': len(kw)}\n")
+    cfg = study_config.loads(textwrap.dedent("""
+        [study]
+        function = "pf.py:f"
+        out = "res"
+        workers = 1
+        [fixed]
+        duration = 2.0
+        [grid]
+        s = { start = 0.1, stop = 10.0, num = 3, log = true }
+        seed = { start = 0, stop = 2, step = 1 }
+        [random]
+        n = 2
+        seed = 3
+        [random.params]
+        q = { uniform = [0.0, 1.0] }
+        """), base_dir=str(tmp_path))
+    pts = cfg.space.points()
+    assert len(pts) == 3 * 2 * 2
+    assert sorted({p["s"] for p in pts}) == pytest.approx([0.1, 1.0, 10.0], rel=1e-12)
+    assert {p["seed"] for p in pts} == {0, 1} and {p["duration"] for p in pts} == {2.0}
+    assert cfg.options["out"] == os.path.join(str(tmp_path), "res")
+    assert cfg.function(a=1, b=2) == {"n": 2}
+    with pytest.raises(ValueError, match="unknown key"):
+        study_config.loads('[study]\nfunction = "pf.py:f"\nworkrs = 2\n[grid]\na = [1]\n',
+                           base_dir=str(tmp_path))
+    with pytest.raises(ValueError, match="integers"):
+        study_config.axis_values("x", {"start": 0.0, "stop": 1.0, "step": 0.1})
+
+
+# -- running -----------------------------------------------------------------------------
+
+def test_local_threads_processes_serial_and_dask_give_the_same_table(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    space = Grid(rd=[0.5, 1.0, 2.0], seed=[0, 1])
+    serial = run_study(design_point, space, executor="serial", progress=False)
+    assert (serial["status"] == "ok").all() and len(serial) == 6
+    assert {"gamma", "estimator_radius_ok", "rms_0", "max_1", "ss_0"} <= set(serial.columns)
+    threads = run_study(design_point, space, workers=2, out=tmp_path / "t", progress=False)
+    _same_table(serial, threads)
+    assert threads["pid"].nunique() == 1
+    procs = run_study(design_point, space, workers=2, executor="processes", progress=False)
+    _same_table(serial, procs)
+    assert os.getpid() not in set(procs["pid"])  # really ran in other processes
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = run_study(design_point, space, client=client, out=tmp_path / "d", progress=False)
+        # a scheduler address instead of a client: run_study connects and disconnects
+        by_address = run_study(design_point, space, client=cluster.scheduler_address,
+                               progress=False)
+    _same_table(serial, on_dask)
+    _same_table(serial, by_address)
+    # the stored tables equal the returned ones
+    _same_table(ResultStore(tmp_path / "d").read().set_index("point_id").loc[
+        on_dask["point_id"]].reset_index()[on_dask.columns], on_dask)
+
+
+def test_infeasible_points_are_recorded_and_not_rerun(tmp_path):
+    ok = design_point(1.0, 0)
+    # gamma_max below the optimal gamma: the core's search has no feasible gamma
+    space = Grid(rd=[1.0], seed=[0], gamma_max=[1e8, 0.5 * ok["gamma"]])
+    df = run_study(design_point, space, out=tmp_path / "s", workers=2, progress=False)
+    good, bad = df.iloc[0], df.iloc[1]
+    assert good["status"] == "ok" and good["gamma"] == ok["gamma"]
+    assert bad["status"] == "error" and bad["error_type"] == "InfeasibleError"
+    assert bad["error_code"] == "infeasible" and len(bad["error_message"]) > 10
+    assert np.isnan(bad["gamma"])
+    stored = ResultStore(tmp_path / "s").read()
+    assert set(stored["status"]) == {"ok", "error"}
+    calls = []
+
+    def counting(**p):
+        calls.append(p)
+        return design_point(**p)
+
+    with pytest.warns(RuntimeWarning, match="stored results come from"):
+        run_study(counting, space, out=tmp_path / "s", progress=False)
+    assert calls == []  # both points stored: nothing runs
+    run_study(counting, space, out=tmp_path / "s", retry_errors=True, progress=False)
+    assert [c["gamma_max"] for c in calls] == [0.5 * ok["gamma"]]
+
+
+_SLOW_POINT = """
+import os, time
+def point(i):
+    with open(os.environ["MT_STUDY_CALLS"], "a") as fh:
+        fh.write(f"{i}\\n")
+    time.sleep(0.05)
+    return {"sq": i * i}
+"""
+
+
+def _calls(path):
+    return [int(s) for s in path.read_text().split()] if path.exists() else []
+
+
+def test_a_killed_study_resumes_with_only_the_missing_points(tmp_path, monkeypatch):
+    (tmp_path / "slow.py").write_text(_SLOW_POINT)
+    out, calls = tmp_path / "out", tmp_path / "calls.txt"
+    n = 40
+    script = (f"from minimax_track.study import FunctionRef, Grid, run_study\n"
+              f"run_study(FunctionRef('slow.py:point', base_dir={str(tmp_path)!r}), "
+              f"Grid(i=range({n})), out={str(out)!r}, workers=2, progress=False)\n")
+    env = dict(os.environ, MT_STUDY_CALLS=str(calls),
+               PYTHONPATH=os.pathsep.join([os.path.dirname(mt.__path__[-1])] + sys.path))
+    proc = subprocess.Popen([sys.executable, "-c", script], env=env)
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and proc.poll() is None:
+            if os.path.isdir(out) and len(ResultStore(out).done_ids()) >= 6:
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, "the study finished (or died) before it could be killed"
+        os.kill(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    stored = {int(i) for i in ResultStore(out).read()["i"]}
+    assert 6 <= len(stored) < n
+    assert stored <= set(_calls(calls))  # every stored point was really run before the kill
+
+    calls.unlink()
+    monkeypatch.setenv("MT_STUDY_CALLS", str(calls))
+    df = run_study(FunctionRef("slow.py:point", base_dir=str(tmp_path)), Grid(i=range(n)),
+                   out=out, workers=2, progress=False)
+    rerun = _calls(calls)
+    assert sorted(rerun) == sorted(set(range(n)) - stored)  # only the missing, each once
+    assert list(df["i"]) == list(range(n)) and (df["sq"] == df["i"] ** 2).all()
+    assert len(ResultStore(out).parts()) == 1  # compacted after completion
+
+
+_DYING_POINT = """
+import os
+def point(i, marker):
+    # the first time point 3 runs, its worker process dies (a crash, an OOM kill)
+    if i == 3 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os._exit(1)
+    return {"twice": 2 * i, "worker_pid": os.getpid()}
+"""
+
+
+def test_points_of_a_dead_dask_worker_are_run_again(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    (tmp_path / "dying.py").write_text(_DYING_POINT)
+    fn = FunctionRef("dying.py:point", base_dir=str(tmp_path))
+    marker = str(tmp_path / "died")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=50) as cluster, \
+            distributed.Client(cluster) as client:
+        df = run_study(fn, Grid(i=range(8), marker=[marker]), client=client,
+                       out=tmp_path / "out", progress=False)
+    assert os.path.exists(marker)  # a worker really died
+    assert (df["status"] == "ok").all() and list(df["twice"]) == [2 * i for i in range(8)]
+
+
+def test_progress_bar_only_on_a_terminal_unless_forced(capfd):
+    run_study(lambda a: {"b": a}, Grid(a=[1, 2]), workers=1)  # stderr is captured: no TTY
+    assert capfd.readouterr().err == ""
+    run_study(lambda a: {"b": a}, Grid(a=[1, 2]), workers=1, progress=True)
+    assert "2/2" in capfd.readouterr().err
+
+
+def test_cli_runs_and_resumes_a_toml_study(tmp_path, capsys):
+    (tmp_path / "pf.py").write_text("def f(a, b):\n    return {'s': a + b}\n")
+    toml = tmp_path / "s.toml"
+    toml.write_text('[study]\nfunction = "pf.py:f"\nworkers = 2\n'
+                    '[grid]\na = [1, 2]\nb = { start = 0.0, stop = 1.0, num = 3 }\n')
+    out = str(tmp_path / "r.parquet")
+    assert cli_main([str(toml), "--out", out, "--no-progress"]) == 0
+    assert "6 points: 6 ok, 0 error" in capsys.readouterr().out
+    df = pd.read_parquet(out)  # compacted: a plain Parquet directory
+    assert sorted(df["s"]) == pytest.approx([1, 1.5, 2, 2, 2.5, 3])
+    assert cli_main([str(toml), "--out", out, "--list"]) == 0
+    assert capsys.readouterr().out.startswith("0 of 6 points to run")
+    assert cli_main([str(tmp_path / "missing.toml")]) == 2
+
+
+def test_minimax_track_study_command(tmp_path):
+    """The console entry point forwards `study` to the study CLI (end to end, subprocess)."""
+    import subprocess
+    import sys
+    (tmp_path / "pf.py").write_text("def f(a):\n    return {'sq': a * a}\n")
+    toml = tmp_path / "s.toml"
+    toml.write_text('[study]\nfunction = "pf.py:f"\n[grid]\na = [1, 2, 3]\n')
+    out = tmp_path / "r.parquet"
+    proc = subprocess.run([sys.executable, "-m", "minimax_track", "study", str(toml), "--out",
+                           str(out), "--no-progress"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(pd.read_parquet(out)["sq"]) == [1, 4, 9]
