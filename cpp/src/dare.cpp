@@ -9,45 +9,64 @@ namespace mt {
 
 namespace {
 void symmetrize(Mat& X) { X = 0.5 * (X + X.transpose()).eval(); }
-
-double lu_rcond_inverse(const Eigen::PartialPivLU<Mat>& lu, const Mat& W) {
-  double rc = lu.rcond();
-  (void)W;
-  return rc > 0.0 ? 1.0 / rc : INFINITY;
-}
 }  // namespace
 
 SdaIteration::SdaIteration(const Mat& A, const Mat& G, const Mat& H) : A_(A), G_(G), H_(H) {
   symmetrize(G_);
   symmetrize(H_);
+  const long n = A_.rows();
+  W_.resize(n, n);
+  rhs_.resize(n, 2 * n);
+  sol_.resize(n, 2 * n);
+  t1_.resize(n, n);
+  t2_.resize(n, n);
 }
 
 double SdaIteration::step(double breakdown_cond) {
   const long n = A_.rows();
   W_.noalias() = G_ * H_;
   W_.diagonal().array() += 1.0;
-  Eigen::PartialPivLU<Mat> lu(W_);
-  double cond = lu_rcond_inverse(lu, W_);
+  lu_.compute(W_);
+  // The pivot ratio is free; the 1-norm condition estimate (as costly as the LU at small
+  // n) is only needed when the pivots hint at near-singularity.
+  const auto piv = lu_.matrixLU().diagonal().cwiseAbs();
+  double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
+  double cond = pmin > 0.0 ? pmax / pmin : INFINITY;
+  if (!(cond < 1e8)) {
+    double rc = lu_.rcond();
+    cond = rc > 0.0 ? 1.0 / rc : INFINITY;
+  }
   if (!(cond < breakdown_cond))
     throw Error(ErrorCode::kBreakdown,
                 "doubling broke down: I + G_k H_k is singular to working precision "
                 "(condition estimate " + fmt(cond) + " > " + fmt(breakdown_cond) + ")");
-  WA_ = lu.solve(A_);  // (I + G H)^-1 A
-  WG_ = lu.solve(G_);  // (I + G H)^-1 G
-  Mat Hn = H_;
-  Hn.noalias() += A_.transpose() * (H_ * WA_);
-  Mat Gn = G_;
-  Gn.noalias() += A_ * WG_ * A_.transpose();
-  Mat An(n, n);
-  An.noalias() = A_ * WA_;
-  A_.swap(An);
-  G_.swap(Gn);
-  H_.swap(Hn);
+  rhs_.leftCols(n) = A_;
+  rhs_.rightCols(n) = G_;
+  sol_ = lu_.solve(rhs_);  // [(I + G H)^-1 A, (I + G H)^-1 G]
+  // H+ = H + A' H (I + G H)^-1 A
+  t1_.noalias() = H_ * sol_.leftCols(n);
+  H_.noalias() += A_.transpose() * t1_;
+  // G+ = G + A (I + G H)^-1 G A'
+  t1_.noalias() = A_ * sol_.rightCols(n);
+  G_.noalias() += t1_ * A_.transpose();
+  // A+ = A (I + G H)^-1 A
+  t2_.noalias() = A_ * sol_.leftCols(n);
+  A_.swap(t2_);
   symmetrize(G_);
   symmetrize(H_);
   if (!A_.allFinite() || !G_.allFinite() || !H_.allFinite())
     throw Error(ErrorCode::kBreakdown, "doubling produced NaN or Inf (the iterates overflowed)");
   return cond;
+}
+
+double SdaIteration::stability_bound(int doublings) const {
+  // A_k = (I + G_k X) S^(2^k) with S the closed loop, so ||(I + G_k X)^-1 A_k||_F bounds
+  // rho(S)^(2^k) from above: below 1 it proves stability without an eigenvalue problem.
+  const long n = A_.rows();
+  Mat W = Mat::Identity(n, n) + G_ * H_;
+  double f = W.partialPivLu().solve(A_).norm();
+  if (!(f < 1.0)) return INFINITY;
+  return std::pow(f, std::ldexp(1.0, -doublings));
 }
 
 double dare_residual(const Mat& A, const Mat& G, const Mat& H, const Mat& X) {
@@ -90,8 +109,11 @@ DareResult solve_dare_sda(const Mat& A, const Mat& G, const Mat& H, const DareOp
   if (!(res.residual <= opt.residual_tol))
     throw Error(ErrorCode::kNotVerified, "Riccati solution failed verification: relative residual " +
                                              fmt(res.residual) + " > " + fmt(opt.residual_tol));
-  Mat W = Mat::Identity(n, n) + G * res.X;
-  res.closed_loop_radius = spectral_radius(W.partialPivLu().solve(A));
+  res.closed_loop_radius = it.stability_bound(res.iterations);
+  if (!(res.closed_loop_radius < 1.0)) {
+    Mat W = Mat::Identity(n, n) + G * res.X;
+    res.closed_loop_radius = spectral_radius(W.partialPivLu().solve(A));
+  }
   if (opt.require_stabilizing && !(res.closed_loop_radius < 1.0))
     throw Error(ErrorCode::kNotVerified,
                 "Riccati solution is not stabilising: closed-loop spectral radius " +

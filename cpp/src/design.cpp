@@ -239,8 +239,8 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
 
   // Step 4: steady state, F = Cr (I - phi)^-1 B.
   Mat ImP = In - D.phi;
-  double c_imp = condition_number(ImP);
-  add(D, "cond_I_minus_phi", c_imp, tol.cond, c_imp < tol.cond, "condition number of I - phi");
+  double c_imp = condition_estimate(ImP);
+  add(D, "cond_I_minus_phi", c_imp, tol.cond, c_imp < tol.cond, "1-norm condition estimate of I - phi");
   if (!(c_imp < tol.cond))
     throw Error(ErrorCode::kAssumption, "I - phi is singular: condition number " + fmt(c_imp));
   Eigen::PartialPivLU<Mat> imp(ImP);
@@ -273,8 +273,8 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
     D.gamma_log = gs.log;
   }
   Mat IPM = In + D.P * D.M;
-  double c_ipm = condition_number(IPM);
-  add(D, "cond_I_plus_PM", c_ipm, tol.cond, c_ipm < tol.cond, "condition number of I + P M");
+  double c_ipm = condition_estimate(IPM);
+  add(D, "cond_I_plus_PM", c_ipm, tol.cond, c_ipm < tol.cond, "1-norm condition estimate of I + P M");
   if (!(c_ipm < tol.cond))
     throw Error(ErrorCode::kBreakdown, "I + P M is singular: condition number " + fmt(c_ipm));
   D.M2 = IPM.partialPivLu().solve(In);
@@ -285,10 +285,9 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   Mat Z(2 * n, 2 * n);
   Z << In, -D.T, D.T, In - 2.0 * D.T;
   Mat ImT = In - D.T;
-  double c_imt = condition_number(ImT);
-  add(D, "cond_Z", condition_number(Z), 1.0 / tol.rank, true, "condition number of Z in (15)");
+  double c_imt = condition_estimate(ImT);
   add(D, "cond_I_minus_T", c_imt, tol.cond, c_imt < tol.cond,
-      "condition number of I - T (Z of (15) is invertible iff I - T is)");
+      "1-norm condition estimate of I - T (Z of (15) is invertible iff I - T is)");
   if (!(c_imt < tol.cond))
     throw Error(ErrorCode::kAssumption, "Z of (15) is singular: I - T has condition number " +
                                             fmt(c_imt) + " (T = phi' (I + P M)^-1 has an eigenvalue near 1)");

@@ -1,5 +1,6 @@
 #include "minimax_track/gamma_search.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "minimax_track/error.hpp"
@@ -21,6 +22,9 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   Mat M = minimax_M(B, Bd, Ru, Rd, gamma);
   DareOptions dopt = opt.dare;
   dopt.require_stabilizing = false;  // checked here, to name the condition
+  // A trial without a stabilising solution would run to the cap; 32 doublings (2^32
+  // Riccati steps) still converge for closed-loop radii up to about 1 - 1e-8.
+  dopt.max_iter = std::min(dopt.max_iter, 32);
   DareResult sol;
   try {
     sol = solve_dare_sda(phi, M, Q, dopt);

@@ -25,6 +25,12 @@ double condition_number(const Mat& A) {
   return s(0) / smin;
 }
 
+double condition_estimate(const Mat& A) {
+  if (A.size() == 0) return std::numeric_limits<double>::infinity();
+  double rc = Eigen::PartialPivLU<Mat>(A).rcond();
+  return rc > 0.0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
+}
+
 int numerical_rank(const Mat& A, double rtol) {
   if (A.size() == 0) return 0;
   Vec s = singular_values(A);

@@ -25,8 +25,10 @@ struct DareResult {
   Mat X;                       ///< the verified solution
   int iterations = 0;          ///< doublings used
   double residual = 0.0;       ///< ||X - A'X(I+GX)^-1 A - H||_F / (||H||_F + ||A'X(I+GX)^-1 A||_F)
-  double condition = 0.0;      ///< largest cond_1 estimate of I + G_k H_k met (breakdown figure)
-  double closed_loop_radius = 0.0;  ///< rho((I + G X)^-1 A)
+  double condition = 0.0;      ///< breakdown figure: largest condition estimate of I + G_k H_k met
+                               ///< (pivot ratio; the 1-norm estimate when pivots exceed 1e8)
+  double closed_loop_radius = 0.0;  ///< rho((I + G X)^-1 A), or an upper bound below 1 on it
+                                    ///< read off the doubling iterates (no eigenvalue problem)
 };
 
 /// One doubling sequence, exposed so that callers can stop on their own criterion
@@ -41,9 +43,13 @@ class SdaIteration {
   const Mat& A() const { return A_; }
   const Mat& G() const { return G_; }
   const Mat& H() const { return H_; }  ///< converges to X
+  /// Upper bound on the spectral radius of the closed loop (I + G X)^-1 A from the current
+  /// iterates after `doublings` steps (Inf when it proves nothing).
+  double stability_bound(int doublings) const;
 
  private:
-  Mat A_, G_, H_, W_, WA_, WG_;
+  Mat A_, G_, H_, W_, rhs_, sol_, t1_, t2_;
+  Eigen::PartialPivLU<Mat> lu_;
 };
 
 /// Solves X = A'X(I + G X)^-1 A + H by doubling and verifies the result.

@@ -17,6 +17,9 @@ Vec singular_values(const Mat& A);
 /// 2-norm condition number sigma_max / sigma_min (Inf when singular or empty).
 double condition_number(const Mat& A);
 
+/// 1-norm condition estimate from an LU factorisation (cheap; Inf when singular).
+double condition_estimate(const Mat& A);
+
 /// Numerical rank: singular values above rtol * sigma_max.
 int numerical_rank(const Mat& A, double rtol);
 

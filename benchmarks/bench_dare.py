@@ -1,0 +1,162 @@
+"""Benchmark of issue 2: mt.dare (doubling, C++) against scipy.linalg.solve_discrete_are
+and control.dare, side by side in one run.
+
+Cases:
+- the quadrotor's MDARE: n = 14, 10 inputs ``[B, Bd]``, indefinite weight
+  ``blkdiag(Ru, -gamma^2 Rd)`` at gamma = 1.2 x the smallest feasible gamma of the
+  paper's design (``mt.design(quadrotor(), weights, marginal="allow")``);
+- random stabilisable systems, n = 50, 100, 200, m = n / 5, Q = I, R = I: A is
+  Gaussian scaled to spectral radius 1.05 (a few unstable modes), B Gaussian (generic,
+  hence controllable).
+
+Every solution is checked: relative difference to scipy's and the relative residual of
+each solver's X, computed here in numpy, so that a fast wrong answer is visible.
+
+Targets (issue 2): the MDARE at least 5x faster than scipy; no size slower than scipy.
+
+    python benchmarks/bench_dare.py [--quick]           # after pip install .
+    MINIMAX_TRACK_CORE_DIR=build/<dir> PYTHONPATH=python python benchmarks/bench_dare.py
+"""
+
+import argparse
+import sys
+
+import _timing
+
+TARGET_MDARE = 5.0   # scipy / mt on the quadrotor's MDARE
+TARGET_ANY = 1.0     # scipy / mt at every size
+
+
+def quadrotor_mdare(np, sl, mt):
+    """(A, B, Q, R) of the quadrotor's MDARE at 1.2 x the design's gamma, and gamma."""
+    from minimax_track.models import quadrotor
+    plant = quadrotor()
+    w = paper_weights(np, mt)
+    D = mt.design(plant, w, marginal="allow")
+    gamma = 1.2 * D.gamma
+    B = np.hstack([plant.B, D.Bd])
+    R = sl.block_diag(w.Ru, -gamma ** 2 * w.Rd)
+    return (np.array(D.phi), B, np.array(D.Q), R), gamma
+
+
+def paper_weights(np, mt):
+    """The paper's weights for the quadrotor (Section V)."""
+    return mt.Weights(Ru=10.0 * np.eye(4), Rd=1e3 * np.eye(6),
+                      Q2=np.diag([1e5, 1e4, 1e4, 1e6]), Qw=(0.02 / 3) ** 2 * np.eye(3),
+                      Qv=np.eye(14))
+
+
+def random_system(np, n, seed):
+    rng = np.random.default_rng(seed)
+    m = max(1, n // 5)
+    A = rng.standard_normal((n, n))
+    A *= 1.05 / max(abs(np.linalg.eigvals(A)))
+    B = rng.standard_normal((n, m))
+    return A, B, np.eye(n), np.eye(m)
+
+
+def residual(np, A, B, Q, R, X):
+    """||A'XA - X - A'XB (R + B'XB)^-1 B'XA + Q||_F / ||X||_F."""
+    AXB = A.T @ X @ B
+    res = A.T @ X @ A - X - AXB @ np.linalg.solve(R + B.T @ X @ B, AXB.T) + Q
+    return np.linalg.norm(res) / max(np.linalg.norm(X), 1e-300)
+
+
+def main(argv=None):
+    parser = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.split("\n")[0]))
+    args = parser.parse_args(argv)
+    blas = _timing.pin_blas_threads(args.blas_threads)
+    repeats = _timing.repeats_of(args)
+
+    import numpy as np
+    import scipy
+    import scipy.linalg as sl
+    import control
+    import minimax_track as mt
+
+    print(f"bench_dare: {repeats} repeats (interleaved), median per call; "
+          f"numpy {np.__version__}, scipy {scipy.__version__}, control {control.__version__}")
+    print(f"BLAS threads: {blas}; {_timing.machine_line()}")
+
+    (Aq, Bq, Qq, Rq), gamma = quadrotor_mdare(np, sl, mt)
+    cases = [(f"quadrotor MDARE n=14 m=10 indefinite (gamma={gamma:.4g})", (Aq, Bq, Qq, Rq), True)]
+    for n in (50, 100, 200):
+        cases.append((f"random n={n} m={n // 5} Q=I R=I", random_system(np, n, seed=n), False))
+
+    solvers = {
+        "mt.dare": lambda A, B, Q, R: mt.dare(A, B, Q, R),
+        "scipy": lambda A, B, Q, R: sl.solve_discrete_are(A, B, Q, R),
+        "control": lambda A, B, Q, R: control.dare(A, B, Q, R)[0],
+    }
+    rows, ok_all, failures = [], True, []
+    for label, (A, B, Q, R), is_mdare in cases:
+        X = {}
+        for name, solve in solvers.items():
+            try:
+                X[name] = solve(A, B, Q, R)
+            except Exception as e:  # a failing solver is reported, not fatal
+                failures.append(f"{label}: {name} failed: {type(e).__name__}: {e}")
+        if "scipy" not in X or "mt.dare" not in X:
+            ok_all = False
+            rows.append((label, None, is_mdare))
+            continue
+        info = mt.solve_dare(A, B, Q, R)
+        agree = {name: np.linalg.norm(X[name] - X["scipy"]) / np.linalg.norm(X["scipy"])
+                 for name in X if name != "scipy"}
+        resid = {name: residual(np, A, B, Q, R, Xn) for name, Xn in X.items()}
+        fns = {name: (lambda s=solve: s(A, B, Q, R)) for name, solve in solvers.items() if name in X}
+        t = _timing.measure(fns, repeats, min_sample=0.01 if args.quick else 0.03)
+        rows.append((label, dict(t=t, agree=agree, resid=resid, iters=info.iterations,
+                                 cond=info.condition), is_mdare))
+
+    print()
+    print(f"{'case':<48} {'mt.dare':>11} {'scipy':>11} {'control':>11} "
+          f"{'scipy/mt':>9} {'control/mt':>10}")
+    for label, r, _ in rows:
+        if r is None:
+            print(f"{label:<48} (a solver failed, see below)")
+            continue
+        t = r["t"]
+        tm = t["mt.dare"]["median"]
+        cells = [_timing.fmt_time(t[k]["median"]) if k in t else "   failed  "
+                 for k in ("mt.dare", "scipy", "control")]
+        ratio_s = t["scipy"]["median"] / tm
+        ratio_c = f"{t['control']['median'] / tm:10.1f}" if "control" in t else "       n/a"
+        print(f"{label:<48} {cells[0]:>11} {cells[1]:>11} {cells[2]:>11} {ratio_s:9.1f} {ratio_c}")
+
+    print()
+    print("agreement (||X - X_scipy||_F / ||X_scipy||_F) and relative residuals "
+          "||DARE(X)||_F / ||X||_F, computed in numpy:")
+    for label, r, _ in rows:
+        if r is None:
+            continue
+        a = ", ".join(f"{k} {v:.1e}" for k, v in r["agree"].items())
+        s = ", ".join(f"{k} {v:.1e}" for k, v in r["resid"].items())
+        print(f"  {label}: diff {a}; residual {s}; mt doublings {r['iters']}, "
+              f"cond(I + G H) up to {r['cond']:.1e}")
+    for f in failures:
+        print("  FAILURE:", f)
+
+    print()
+    verdicts = []
+    for label, r, is_mdare in rows:
+        if r is None:
+            continue
+        ratio = r["t"]["scipy"]["median"] / r["t"]["mt.dare"]["median"]
+        bad = not (r["agree"]["mt.dare"] <= 1e-6)  # NaN counts as disagreement
+        if is_mdare:
+            verdicts.append((f"MDARE >= {TARGET_MDARE:g}x faster than scipy", ratio >= TARGET_MDARE,
+                             f"{ratio:.1f}x"))
+        verdicts.append((f"{label.split(' (')[0]}: not slower than scipy", ratio >= TARGET_ANY,
+                         f"{ratio:.1f}x"))
+        verdicts.append((f"{label.split(' (')[0]}: mt agrees with scipy to 1e-6", not bad,
+                         f"{r['agree']['mt.dare']:.1e}"))
+    for text, ok, value in verdicts:
+        if "agrees" in text:
+            ok_all &= ok  # a wrong answer fails the run; a missed speed target is only printed
+        print(f"target {'MET    ' if ok else 'NOT MET'} {text} ({value})")
+    return 0 if ok_all else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
