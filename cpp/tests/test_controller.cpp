@@ -1,6 +1,7 @@
 // Runtime controller and closed loop in C++ alone: the step equals the written-out law,
 // reset/state behave, bad sizes throw, and neither Controller::step nor ClosedLoop::run
 // allocates (counted by interposing malloc, which Eigen uses, and operator new).
+#include "check.hpp"
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -43,14 +44,6 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-static int failures = 0;
-#define CHECK(cond)                                                   \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      std::printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);     \
-      ++failures;                                                     \
-    }                                                                 \
-  } while (0)
 
 using mt::Mat;
 using mt::Vec;
@@ -170,7 +163,6 @@ int main() {
     CHECK(a.x.rows() == 2 * 7 * (N + 1));
   }
 
-  if (failures) std::printf("%d failure(s)\n", failures);
-  else std::printf("test_controller: all checks passed\n");
-  return failures ? 1 : 0;
+
+  return mt_test::report();
 }

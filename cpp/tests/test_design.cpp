@@ -1,5 +1,6 @@
 // C++-only use of the core: the DARE and the six-step design on a small plant, without
 // Python. Returns nonzero on failure (run by ctest).
+#include "check.hpp"
 #include <cmath>
 #include <cstdio>
 
@@ -9,14 +10,6 @@
 
 using mt::Mat;
 
-static int failures = 0;
-#define CHECK(cond)                                               \
-  do {                                                            \
-    if (!(cond)) {                                                \
-      std::printf("FAILED %s:%d: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                 \
-    }                                                             \
-  } while (0)
 
 int main() {
   // Scalar DARE x = a^2 x - a^2 b^2 x^2 / (r + b^2 x) + q has a closed form.
@@ -74,6 +67,5 @@ int main() {
     // that vanish because M3 G = 0.
     CHECK(std::abs(D.Kd(0, 0) + 1.0) < 1e-9);
   }
-  if (failures) std::printf("%d failure(s)\n", failures);
-  return failures ? 1 : 0;
+  return mt_test::report();
 }

@@ -1,6 +1,7 @@
 // Pole placement in C++ alone: eig(A - B K) equals the poles for m = 1, 2 and n, with
 // real, complex and repeated poles; m = 1 agrees with Ackermann's formula (K is unique
 // there); each precondition throws its error code.
+#include "check.hpp"
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -11,14 +12,6 @@
 #include "minimax_track/error.hpp"
 #include "minimax_track/place.hpp"
 
-static int failures = 0;
-#define CHECK(cond)                                               \
-  do {                                                            \
-    if (!(cond)) {                                                \
-      std::printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                 \
-    }                                                             \
-  } while (0)
 
 using cd = std::complex<double>;
 using mt::Mat;
@@ -159,7 +152,6 @@ int main() {
     CHECK(throws(ErrorCode::kNotVerified, [&] { mt::place(A, B.leftCols(1), p, strict); }));
   }
 
-  if (failures) std::printf("%d failure(s)\n", failures);
-  else std::printf("test_place: all passed\n");
-  return failures ? 1 : 0;
+
+  return mt_test::report();
 }
