@@ -1,10 +1,5 @@
 #include "minimax_track/simulate.hpp"
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-#include <cstdint>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -217,25 +212,6 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
   }
 }
 
-namespace {
-// Trajectory buffers of long runs are written once, front to back: on Linux ask for
-// transparent huge pages so that first-touch page faults (a quarter of a recorded run's time
-// at 14 states) drop 512-fold. Harmless where THP is off or unsupported.
-void advise_huge_pages(RowMat& m) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  const std::size_t page = 4096, huge = std::size_t(2) << 20;
-  const std::size_t bytes = std::size_t(m.size()) * sizeof(double);
-  if (bytes < 4 * huge) return;
-  auto begin = reinterpret_cast<std::uintptr_t>(m.data());
-  std::uintptr_t first = (begin + page - 1) & ~(std::uintptr_t(page) - 1);
-  std::uintptr_t last = (begin + bytes) & ~(std::uintptr_t(page) - 1);
-  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-#else
-  (void)m;
-#endif
-}
-}  // namespace
-
 SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
                    std::uint64_t seed, const PlantModel* model, bool record_signals) {
   plant.validate();
@@ -248,7 +224,6 @@ SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimIn
   res.yr.resize(N + 1, pm.r());
   res.z.resize(N, gains.na());
   res.u.resize(N, pm.m());
-  for (RowMat* m : {&res.x, &res.yr, &res.z, &res.u}) advise_huge_pages(*m);
   SimRecord rec{res.x.data(), res.z.data(), res.u.data(), res.yr.data()};
   if (record_signals) {
     res.y.resize(N, pm.p());
