@@ -55,17 +55,18 @@ def signals(N, seed=1):
                 w=0.1 * rng.standard_normal((N, N_D)), v=0.1 * rng.standard_normal((N, N_Y)))
 
 
-def numpy_loop(plant, des, Aa, Ca, r, d, w, v):
-    """The same loop in plain numpy (matrices fetched once, one @ per product)."""
+def numpy_loop(plant, des, Aa, Ca, r, d, w, v, out=None):
+    """The same loop in plain numpy (matrices fetched once, one @ per product); ``out``
+    (X, Z, U, YR) reuses the output arrays, like mt.simulate's ``out=``."""
     A, B, G, C, H, V, Cr = plant.A, plant.B, plant.G, plant.C, plant.H, plant.V, plant.Cr
     L, Kx, KS2, Kr, Kd = des.L, des.Kx, des.KS2, des.Kr, des.Kd
     Ba = np.vstack([B, np.zeros((N_D, N_U))])
     N = r.shape[0] - 1
     x, zp = np.zeros(N_X), np.zeros(N_X + N_D)
-    X = np.empty((N + 1, N_X))
-    Z = np.empty((N, N_X + N_D))
-    U = np.empty((N, N_U))
-    YR = np.empty((N + 1, N_R))
+    if out is None:
+        out = (np.empty((N + 1, N_X)), np.empty((N, N_X + N_D)), np.empty((N, N_U)),
+               np.empty((N + 1, N_R)))
+    X, Z, U, YR = out
     for k in range(N):
         dw = d[k] + w[k]
         y = C @ x + H @ dw + V @ v[k]
@@ -111,9 +112,13 @@ def main():
     mc_kw = dict(r=s_mc["r"], d=s_mc["d"], w=GaussianNoise(0.01 * np.eye(N_D)),
                  v=GaussianNoise(0.01 * np.eye(N_Y)), realisations=R)
 
+    reuse = simulate(plant, des, **s_mt)
+    np_out = numpy_loop(plant, des, Aa, Ca, **s_np)
     cases = {
         "mt.simulate": (N_mt, lambda: simulate(plant, des, **s_mt)),
         "numpy loop": (N_np, lambda: numpy_loop(plant, des, Aa, Ca, **s_np)),
+        "mt.simulate, out= reused": (N_mt, lambda: simulate(plant, des, **s_mt, out=reuse)),
+        "numpy loop, out reused": (N_np, lambda: numpy_loop(plant, des, Aa, Ca, **s_np, out=np_out)),
         "control.forced_response": (N_fr, lambda: control.forced_response(sys, T=T, U=U)),
         "mt.monte_carlo, 1 thread": (R * N_mc, lambda: monte_carlo(plant, des, threads=1, **mc_kw)),
         "mt.monte_carlo, 2 threads": (R * N_mc, lambda: monte_carlo(plant, des, threads=2, **mc_kw)),
@@ -143,6 +148,9 @@ def main():
     print("ratios (wall clock; in parentheses: CPU time)")
     print(f"  mt.simulate / numpy loop       {rate[sim] / rate['numpy loop']:7.1f}x "
           f"({cpu_rate[sim] / cpu_rate['numpy loop']:.1f}x)   target >= 50x")
+    reu, npr = "mt.simulate, out= reused", "numpy loop, out reused"
+    print(f"  same, both reusing outputs     {rate[reu] / rate[npr]:7.1f}x "
+          f"({cpu_rate[reu] / cpu_rate[npr]:.1f}x)   (fresh arrays pay first-touch page faults)")
     print(f"  mt.simulate / forced_response  {rate[sim] / rate['control.forced_response']:7.1f}x "
           f"({cpu_rate[sim] / cpu_rate['control.forced_response']:.1f}x)   target >= 10x")
     print(f"  mt.simulate steps/s            {rate[sim]:9.3e} ({cpu_rate[sim]:.3e})   target >= 1e6")

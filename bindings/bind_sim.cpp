@@ -100,19 +100,7 @@ static mt_bind::Register reg([](py::module_& m) {
 
   m.def("noise_samples",
         [](const mt::Noise& noise, long rows, std::uint64_t seed, std::uint64_t stream) {
-          if (rows < 0)
-            throw mt::Error(mt::ErrorCode::kInvalidOption,
-                            "rows must be >= 0, got " + std::to_string(rows));
-          RowMat out = RowMat::Zero(rows, noise.dim);
-          mt::Rng rng(seed, stream);
-          Vec scratch(noise.dim);
-          Vec row(noise.dim);
-          for (long k = 0; k < rows; ++k) {
-            row.setZero();
-            noise.add_sample(rng, row.data(), scratch);
-            out.row(k) = row.transpose();
-          }
-          return out;
+          return noise.samples(rows, seed, stream);
         },
         py::arg("noise"), py::arg("rows"), py::arg("seed"), py::arg("stream"));
   m.def("realisation_seed", &mt::realisation_seed, py::arg("seed"), py::arg("i"));
@@ -130,6 +118,23 @@ static mt_bind::Register reg([](py::module_& m) {
         f.rotate(x.data(), d_earth.data(), out.data(), d_earth.size());
         return out;
       }, py::arg("x"), py::arg("d_earth"));
+
+  m.def("simulate_into",
+        [](const mt::Plant& plant, const mt::ControllerGains& gains, const RowRef& r,
+           const RowRef& d, const RowRef& w, const RowRef& v, const mt::Noise& w_noise,
+           const mt::Noise& v_noise, const mt::EarthFrame& d_frame, const Vec& x0,
+           const Vec& z0, std::uint64_t seed, const mt::PlantModel* model,
+           Eigen::Ref<RowMat> x, Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u,
+           Eigen::Ref<RowMat> yr) {
+          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
+          py::gil_scoped_release release;
+          mt::simulate_into(plant, gains, in, seed, model, x, z, u, yr);
+        },
+        py::arg("plant"), py::arg("gains"), py::arg("r"), py::arg("d"), py::arg("w"),
+        py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
+        py::arg("x0"), py::arg("z0"), py::arg("seed"), py::arg("model").none(true),
+        py::arg("x").noconvert(), py::arg("z").noconvert(), py::arg("u").noconvert(),
+        py::arg("yr").noconvert());
 
   m.def("simulate",
         [](const mt::Plant& plant, const mt::ControllerGains& gains, const RowRef& r,

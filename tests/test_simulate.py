@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from minimax_track import _core
+from minimax_track import errors as mt_errors
 from minimax_track.controller import Controller, controller_for, gains_for
 from minimax_track.metrics import tracking_metrics
 from minimax_track.simulate import simulate
@@ -326,3 +327,24 @@ def test_gains_for_builds_augmented_model(setup):
     np.testing.assert_array_equal(g.Ca, Ca)
     np.testing.assert_array_equal(g.Ba[:plant.n], plant.B)
     assert not np.any(g.Ba[plant.n:])
+
+
+def test_out_reuses_buffers_and_equals_a_fresh_run(setup):
+    """simulate(..., out=previous) overwrites the previous result's arrays in place and gives
+    exactly the trajectories of a fresh run (same C++ loop, same seed)."""
+    from minimax_track.signals import GaussianNoise
+    plant, design = setup
+    N = 300
+    r = np.ones((N + 1, plant.r))
+    first = simulate(plant, design, r, w=GaussianNoise(1e-4 * np.eye(plant.nd)), seed=1)
+    x_buf = first.x
+    again = simulate(plant, design, 2 * r, w=GaussianNoise(1e-4 * np.eye(plant.nd)), seed=2,
+                     out=first)
+    fresh = simulate(plant, design, 2 * r, w=GaussianNoise(1e-4 * np.eye(plant.nd)), seed=2)
+    assert again is first and again.x is x_buf
+    for name in ("x", "xhat", "dhat", "u", "yr", "e"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(fresh, name))
+    with pytest.raises(mt_errors.InputError, match="out.x must be 11 x"):
+        simulate(plant, design, r[:11], out=first)
+    with pytest.raises(mt_errors.InputError, match="record_signals"):
+        simulate(plant, design, r, out=first, record_signals=True)

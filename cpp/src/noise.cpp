@@ -136,4 +136,16 @@ void Noise::add_sample(Rng& rng, double* out, Vec& scratch) const {
   }
 }
 
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Noise::samples(
+    long rows, std::uint64_t seed, std::uint64_t stream) const {
+  if (rows < 0)
+    throw Error(ErrorCode::kInvalidOption, "rows must be >= 0, got " + std::to_string(rows));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(rows, dim);
+  Rng rng(seed, stream);
+  Vec scratch(dim);
+  for (long k = 0; k < rows; ++k) add_sample(rng, out.row(k).data(), scratch);
+  return out;
+}
+
 }  // namespace mt

@@ -240,4 +240,27 @@ SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimIn
   return res;
 }
 
+void simulate_into(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
+                   std::uint64_t seed, const PlantModel* model, Eigen::Ref<RowMat> x,
+                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr) {
+  plant.validate();
+  LinearPlant linear(plant);
+  const PlantModel& pm = model ? *model : static_cast<const PlantModel&>(linear);
+  check_simulation(pm, plant.V, gains, in);
+  const long N = in.N();
+  auto need = [](const Eigen::Ref<RowMat>& b, const char* name, long rows, long cols) {
+    if (b.rows() != rows || b.cols() != cols)
+      throw Error(ErrorCode::kShape, std::string(name) + " must be " + std::to_string(rows) +
+                                         " x " + std::to_string(cols) + ", got " +
+                                         std::to_string(b.rows()) + " x " + std::to_string(b.cols()));
+  };
+  need(x, "out.x", N + 1, pm.n());
+  need(z, "out.z", N, gains.na());
+  need(u, "out.u", N, pm.m());
+  need(yr, "out.yr", N + 1, pm.r());
+  SimRecord rec{x.data(), z.data(), u.data(), yr.data()};
+  ClosedLoop loop(pm, plant.V, gains);
+  loop.run(in, seed, rec, nullptr);
+}
+
 }  // namespace mt

@@ -47,6 +47,11 @@ struct Noise {
   /// Adds one sample to out (size dim, not checked). Allocates nothing: the standard
   /// normals are drawn into `scratch` (size dim, presized by the caller).
   void add_sample(Rng& rng, double* out, Vec& scratch) const;
+
+  /// rows x dim samples of stream `stream` of `seed`, row k = sample k (the same values a
+  /// simulation with that seed and stream adds). Throws kInvalidOption for rows < 0.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> samples(
+      long rows, std::uint64_t seed, std::uint64_t stream) const;
 };
 
 }  // namespace mt

@@ -112,4 +112,11 @@ SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimIn
                    std::uint64_t seed = 0, const PlantModel* model = nullptr,
                    bool record_signals = true);
 
+/// The same run written into caller-owned row-major buffers x (N+1) x n_model,
+/// z N x (n + nd), u N x m, yr (N+1) x r (shapes checked: kShape), so that repeated runs of
+/// one length reuse their memory instead of paying for fresh pages each time.
+void simulate_into(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
+                   std::uint64_t seed, const PlantModel* model, Eigen::Ref<RowMat> x,
+                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr);
+
 }  // namespace mt
