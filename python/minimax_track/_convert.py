@@ -54,3 +54,13 @@ def as_series(value, name, rows, cols, check_finite=True):
     if check_finite and not np.all(np.isfinite(arr)):
         raise InputError(f"{name} has {int(np.sum(~np.isfinite(arr)))} NaN or Inf entries")
     return np.ascontiguousarray(arr, dtype=float)
+
+
+def core_options(options, **values):
+    """Set the given non-None values on a C++ options struct; ints stay ints, the rest
+    become floats. Returns the struct."""
+    for name, value in values.items():
+        if value is not None:
+            current = getattr(options, name)
+            setattr(options, name, int(value) if isinstance(current, int) else float(value))
+    return options

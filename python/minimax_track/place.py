@@ -10,7 +10,7 @@ returned: the eigenvalues of ``A - B K`` must match the requested poles.
 import numpy as np
 
 from . import _core
-from ._convert import as_matrix
+from ._convert import as_matrix, core_options
 from .errors import InputError
 
 
@@ -25,14 +25,7 @@ def _poles(value):
 
 
 def _options(max_sweeps=None, tol=None, verify_cap=None):
-    opt = _core.PlaceOptions()
-    if max_sweeps is not None:
-        opt.max_sweeps = int(max_sweeps)
-    if tol is not None:
-        opt.tol = float(tol)
-    if verify_cap is not None:
-        opt.verify_cap = float(verify_cap)
-    return opt
+    return core_options(_core.PlaceOptions(), max_sweeps=max_sweeps, tol=tol, verify_cap=verify_cap)
 
 
 def solve_place(A, B, poles, *, max_sweeps=None, tol=None, verify_cap=None):

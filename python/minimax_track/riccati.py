@@ -8,18 +8,11 @@ All solvers are the C++ structure-preserving doubling algorithm: every result is
 import numpy as np
 
 from . import _core
-from ._convert import as_matrix
+from ._convert import as_matrix, core_options
 
 
 def _options(max_iter=None, tol=None, residual_tol=None):
-    opt = _core.DareOptions()
-    if max_iter is not None:
-        opt.max_iter = int(max_iter)
-    if tol is not None:
-        opt.tol = float(tol)
-    if residual_tol is not None:
-        opt.residual_tol = float(residual_tol)
-    return opt
+    return core_options(_core.DareOptions(), max_iter=max_iter, tol=tol, residual_tol=residual_tol)
 
 
 def solve_dare(A, B, Q, R, S=None, *, max_iter=None, tol=None, residual_tol=None):
