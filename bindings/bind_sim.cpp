@@ -2,18 +2,21 @@
 // Carlo and the metrics. Glue only: the long runs release the GIL, results are moved (not
 // copied) into numpy arrays.
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <memory>
 #include <utility>
 #include <vector>
 
+#include "minimax_track/buffer_pool.hpp"
 #include "minimax_track/controller.hpp"
 #include "minimax_track/error.hpp"
 #include "minimax_track/linear_plant.hpp"
 #include "minimax_track/metrics.hpp"
 #include "minimax_track/monte_carlo.hpp"
 #include "minimax_track/noise.hpp"
+#include "minimax_track/buffer_pool.hpp"
 #include "minimax_track/simulate.hpp"
 #include "registry.hpp"
 
@@ -22,6 +25,20 @@ using mt::Mat;
 using mt::RowMat;
 using mt::Vec;
 using RowRef = Eigen::Ref<const RowMat>;
+
+// A rows x cols C-order float64 array in a pooled buffer, returned to the pool when numpy
+// frees it.
+static py::array_t<double> pooled_array(long rows, long cols, double** data) {
+  const std::size_t count = std::size_t(rows) * std::size_t(cols);
+  double* p = mt::BufferPool::instance().acquire(count);
+  py::capsule owner(new std::pair<double*, std::size_t>(p, count), [](void* h) {
+    auto* b = static_cast<std::pair<double*, std::size_t>*>(h);
+    mt::BufferPool::instance().release(b->first, b->second);
+    delete b;
+  });
+  *data = p;
+  return py::array_t<double>({rows, cols}, p, owner);
+}
 
 namespace {
 
@@ -142,12 +159,27 @@ static mt_bind::Register reg([](py::module_& m) {
            const mt::Noise& v_noise, const mt::EarthFrame& d_frame, const Vec& x0,
            const Vec& z0, std::uint64_t seed, const mt::PlantModel* model, bool record_signals) {
           mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
+          py::dict out;
+          if (!record_signals && in.N() >= 0) {
+            // Trajectories in pooled buffers (buffer_pool.hpp), owned by the numpy arrays.
+            const long N = in.N(), nx = model ? model->n() : plant.n();
+            const long rows[4] = {N + 1, N, N, N + 1};
+            const long cols[4] = {nx, gains.na(), gains.m(), gains.r()};
+            const char* names[4] = {"x", "z", "u", "yr"};
+            double* data[4];
+            for (int i = 0; i < 4; ++i) out[names[i]] = pooled_array(rows[i], cols[i], &data[i]);
+            using Map = Eigen::Map<RowMat>;
+            py::gil_scoped_release release;
+            mt::simulate_into(plant, gains, in, seed, model, Map(data[0], rows[0], cols[0]),
+                              Map(data[1], rows[1], cols[1]), Map(data[2], rows[2], cols[2]),
+                              Map(data[3], rows[3], cols[3]));
+            return out;
+          }
           mt::SimResult res;
           {
             py::gil_scoped_release release;
             res = mt::simulate(plant, gains, in, seed, model, record_signals);
           }
-          py::dict out;
           out["x"] = py::cast(std::move(res.x));
           out["z"] = py::cast(std::move(res.z));
           out["u"] = py::cast(std::move(res.u));

@@ -348,3 +348,22 @@ def test_out_reuses_buffers_and_equals_a_fresh_run(setup):
         simulate(plant, design, r[:11], out=first)
     with pytest.raises(mt_errors.InputError, match="record_signals"):
         simulate(plant, design, r, out=first, record_signals=True)
+
+
+def test_pooled_result_buffers_are_never_shared(setup):
+    """Results live in pooled buffers that come back only when numpy frees them: a result
+    that is kept is never overwritten by later runs, and a dropped one is reused safely."""
+    plant, design = setup
+    N = 2000
+    r1, r2 = np.ones((N + 1, plant.r)), -np.ones((N + 1, plant.r))
+    kept = simulate(plant, design, r1)
+    snapshot = {k: getattr(kept, k).copy() for k in ("x", "xhat", "u", "yr")}
+    for _ in range(3):
+        other = simulate(plant, design, r2)  # dropped each time: its buffers are reused
+        del other
+    again = simulate(plant, design, r2)
+    for k, v in snapshot.items():
+        np.testing.assert_array_equal(getattr(kept, k), v)
+    fresh = simulate(plant, design, r2)
+    np.testing.assert_array_equal(again.x, fresh.x)
+    assert not np.shares_memory(kept.x, again.x) and not np.shares_memory(again.x, fresh.x)

@@ -51,6 +51,9 @@ class ResultStore:
         os.makedirs(self.path, exist_ok=True)
         self._seq = 0
         self._tag = f"{os.getpid()}-{uuid.uuid4().hex[:6]}"
+        # Parts this store wrote, kept in memory: reading them back from disk costs a
+        # Parquet metadata parse per part (about 1 ms), which dominated short points.
+        self._written = {}
 
     # -- writing ---------------------------------------------------------------------------
 
@@ -86,6 +89,9 @@ class ResultStore:
     def _table(self, parts):
         tables = []
         for p in parts:
+            if p in self._written:
+                tables.append(self._written[p])
+                continue
             try:
                 tables.append(pq.read_table(p))
             except FileNotFoundError:  # removed by a concurrent compaction
@@ -137,6 +143,7 @@ class ResultStore:
         df = self.read()
         self._write_frame(df)
         for p in parts:
+            self._written.pop(p, None)
             try:
                 os.remove(p)
             except FileNotFoundError:
@@ -152,6 +159,7 @@ class ResultStore:
         tmp = os.path.join(self.path, f".tmp-{name}")
         pq.write_table(table, tmp)
         os.replace(tmp, final)  # atomic: a reader sees the whole part or nothing
+        self._written[final] = table
         return final
 
 
