@@ -142,16 +142,16 @@ static mt_bind::Register reg([](py::module_& m) {
            const mt::Noise& v_noise, const mt::EarthFrame& d_frame, const Vec& x0,
            const Vec& z0, std::uint64_t seed, const mt::PlantModel* model,
            Eigen::Ref<RowMat> x, Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u,
-           Eigen::Ref<RowMat> yr) {
+           Eigen::Ref<RowMat> yr, Eigen::Ref<RowMat> e) {
           mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
           py::gil_scoped_release release;
-          mt::simulate_into(plant, gains, in, seed, model, x, z, u, yr);
+          mt::simulate_into(plant, gains, in, seed, model, x, z, u, yr, e);
         },
         py::arg("plant"), py::arg("gains"), py::arg("r"), py::arg("d"), py::arg("w"),
         py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
         py::arg("x0"), py::arg("z0"), py::arg("seed"), py::arg("model").none(true),
         py::arg("x").noconvert(), py::arg("z").noconvert(), py::arg("u").noconvert(),
-        py::arg("yr").noconvert());
+        py::arg("yr").noconvert(), py::arg("e").noconvert());
 
   m.def("simulate",
         [](const mt::Plant& plant, const mt::ControllerGains& gains, const RowRef& r,
@@ -163,16 +163,16 @@ static mt_bind::Register reg([](py::module_& m) {
           if (!record_signals && in.N() >= 0) {
             // Trajectories in pooled buffers (buffer_pool.hpp), owned by the numpy arrays.
             const long N = in.N(), nx = model ? model->n() : plant.n();
-            const long rows[4] = {N + 1, N, N, N + 1};
-            const long cols[4] = {nx, gains.na(), gains.m(), gains.r()};
-            const char* names[4] = {"x", "z", "u", "yr"};
-            double* data[4];
-            for (int i = 0; i < 4; ++i) out[names[i]] = pooled_array(rows[i], cols[i], &data[i]);
+            const long rows[5] = {N + 1, N, N, N + 1, N + 1};
+            const long cols[5] = {nx, gains.na(), gains.m(), gains.r(), gains.r()};
+            const char* names[5] = {"x", "z", "u", "yr", "e"};
+            double* data[5];
+            for (int i = 0; i < 5; ++i) out[names[i]] = pooled_array(rows[i], cols[i], &data[i]);
             using Map = Eigen::Map<RowMat>;
             py::gil_scoped_release release;
             mt::simulate_into(plant, gains, in, seed, model, Map(data[0], rows[0], cols[0]),
                               Map(data[1], rows[1], cols[1]), Map(data[2], rows[2], cols[2]),
-                              Map(data[3], rows[3], cols[3]));
+                              Map(data[3], rows[3], cols[3]), Map(data[4], rows[4], cols[4]));
             return out;
           }
           mt::SimResult res;
@@ -184,6 +184,7 @@ static mt_bind::Register reg([](py::module_& m) {
           out["z"] = py::cast(std::move(res.z));
           out["u"] = py::cast(std::move(res.u));
           out["yr"] = py::cast(std::move(res.yr));
+          out["e"] = py::cast(std::move(res.e));
           if (record_signals) {
             out["y"] = py::cast(std::move(res.y));
             out["d"] = py::cast(std::move(res.d));

@@ -329,6 +329,23 @@ def test_gains_for_builds_augmented_model(setup):
     assert not np.any(g.Ba[plant.n:])
 
 
+def test_long_runs_record_like_short_runs(setup):
+    """Trajectories larger than 8 MiB are written with non-temporal stores (C++); their
+    values must be exactly those of a short run with the same inputs and noise."""
+    plant, design = setup
+    per_step = 8 * (plant.n + plant.n + plant.nd + plant.m)  # bytes of x, [xhat; dhat], u
+    N = 2 * (8 << 20) // per_step
+    rng = np.random.default_rng(5)
+    r = rng.standard_normal((N + 1, plant.r))
+    noise = dict(w=GaussianNoise(1e-4 * np.eye(plant.nd)), v=GaussianNoise(np.eye(plant.nv)))
+    long = simulate(plant, design, r, seed=3, **noise)
+    short = simulate(plant, design, r[:501], seed=3, **noise)
+    assert np.all(np.isfinite(long.x))
+    for name in ("x", "xhat", "dhat", "u", "yr", "e"):
+        np.testing.assert_array_equal(getattr(long, name)[:getattr(short, name).shape[0]],
+                                      getattr(short, name))
+
+
 def test_out_reuses_buffers_and_equals_a_fresh_run(setup):
     """simulate(..., out=previous) overwrites the previous result's arrays in place and gives
     exactly the trajectories of a fresh run (same C++ loop, same seed)."""

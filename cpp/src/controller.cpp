@@ -65,28 +65,25 @@ Controller::Controller(ControllerGains gains) : g_(std::move(gains)) {
   Mat Mz(a, a + p);
   Mz.leftCols(a) = Mat::Identity(a, a) - g_.L * g_.Ca;
   Mz.rightCols(p) = g_.L;
-  Mat Ku(m, a + 2 * r);
-  Ku.leftCols(n) = -g_.Kx;
-  Ku.middleCols(n, nd) = g_.Kd;
-  Ku.middleCols(a, r) = g_.Kr - g_.KS2;
-  Ku.rightCols(r) = g_.KS2;
+  Mat Ku(m, 2 * r + a);
+  Ku.leftCols(r) = g_.Kr - g_.KS2;
+  Ku.middleCols(r, r) = g_.KS2;
+  Ku.middleCols(2 * r, n) = -g_.Kx;
+  Ku.rightCols(nd) = g_.Kd;
   Mat Mp(a, a + m);
   Mp << g_.Aa, g_.Ba;
   Mz_ = PackedMatrix(Mz);
   Ku_ = PackedMatrix(Ku);
   Mp_ = PackedMatrix(Mp);
   s1_ = Vec::Zero(a + p);
-  s2_ = Vec::Zero(a + 2 * r);
-  s3_ = Vec::Zero(a + m);
-  bz_ = Vec::Zero(Mz_.padded_rows());
-  bu_ = Vec::Zero(Ku_.padded_rows());
-  bp_ = Vec::Zero(Mp_.padded_rows());
+  s2_ = Vec::Zero(2 * r + a + m);
 }
 
 void Controller::reset() {
   s1_.setZero();
   s2_.setZero();
 }
+
 
 void Controller::reset(const Vec& zp) {
   if (zp.size() != g_.na())
@@ -111,21 +108,20 @@ void Controller::step(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut) 
 }
 
 void Controller::step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut) {
-  const long a = g_.na(), r = g_.r(), m = g_.m();
-  // Measurement update: z = zp + L (y - Ca zp).
-  s1_.tail(g_.p()) = y;
-  Mz_.apply(s1_.data(), bz_.data());
-  s2_.head(a) = bz_.head(a);
-  // Law (17).
-  s2_.segment(a, r) = r_next;
-  s2_.tail(r) = r_k;
-  Ku_.apply(s2_.data(), bu_.data());
-  ut = bu_.head(m);
-  // Time update with the real model (ERRATA E8): zp = Aa z + Ba ut.
-  s3_.head(a) = bz_.head(a);
-  s3_.tail(m) = ut;
-  Mp_.apply(s3_.data(), bp_.data());
-  s1_.head(a) = bp_.head(a);
+  const long r = g_.r();
+  Eigen::Map<Vec>(measurement(), g_.p()) = y;
+  s2_.head(r) = r_next;
+  s2_.segment(r, r) = r_k;
+  step_in_place();
+  ut = Eigen::Map<const Vec>(input(), g_.m());
+}
+
+void Controller::step_in_place() {
+  const long a = g_.na(), r = g_.r();
+  double* z = s2_.data() + 2 * r;
+  Mz_.apply(s1_.data(), z);                // measurement update
+  Ku_.apply(s2_.data(), z + a);            // law (17)
+  Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
 }
 
 }  // namespace mt

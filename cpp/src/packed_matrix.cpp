@@ -10,59 +10,91 @@ namespace {
 // 4 doubles; may_alias and aligned(8) make loads from a double* legal and alignment-free.
 typedef double v4 __attribute__((vector_size(32), aligned(8), may_alias));
 
-template <int B>
-inline void kernel(const double* a, long n, const double* x, double* y) {
-  v4 acc[B];
-  for (int b = 0; b < B; ++b) acc[b] = v4{0.0, 0.0, 0.0, 0.0};
-  for (long j = 0; j < n; ++j) {
+// y[0 .. 4(B-1) + last) = A x for one panel of B blocks (column-major, leading dimension
+// 4B; the last block has `last` = 1..4 real rows, and only those are stored), with S
+// independent partial sums (columns j = s mod S go to sum s): the loop is latency-bound
+// otherwise, each column one dependent add. always_inline is needed: out of line GCC
+// builds the template for baseline x86-64, outside the AVX2 clone below, and the vectors
+// spill to the stack.
+template <int B, int S>
+__attribute__((always_inline)) inline void kernel(const double* a, long n, const double* x,
+                                                  double* y, int last) {
+  v4 acc[S][B];
+  for (int s = 0; s < S; ++s)
+    for (int b = 0; b < B; ++b) acc[s][b] = v4{0.0, 0.0, 0.0, 0.0};
+  long j = 0;
+  for (; j + S <= n; j += S)
+    for (int s = 0; s < S; ++s) {
+      const double xj = x[j + s];
+      const v4* c = reinterpret_cast<const v4*>(a + (j + s) * 4 * B);
+      for (int b = 0; b < B; ++b) acc[s][b] += c[b] * xj;
+    }
+  for (; j < n; ++j) {
     const double xj = x[j];
     const v4* c = reinterpret_cast<const v4*>(a + j * 4 * B);
-    for (int b = 0; b < B; ++b) acc[b] += c[b] * xj;
+    for (int b = 0; b < B; ++b) acc[0][b] += c[b] * xj;
   }
-  for (int b = 0; b < B; ++b) *reinterpret_cast<v4*>(y + 4 * b) = acc[b];
+  for (int b = 0; b < B; ++b) {
+    v4 sum = acc[0][b];
+    for (int s = 1; s < S; ++s) sum += acc[s][b];
+    if (b < B - 1 || last == 4) {
+      *reinterpret_cast<v4*>(y + 4 * b) = sum;
+    } else {
+      for (int i = 0; i < last; ++i) y[4 * b + i] = sum[i];
+    }
+  }
 }
 
-constexpr int kMaxBlocks = 8;  // up to 32 rows in registers; larger falls back
-
+// x86-64-v3 is AVX2 with FMA (AVX2 alone has no FMA and leaves a multiply and a dependent
+// add per column).
 #if defined(__x86_64__) && defined(__ELF__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-bool packed_gemv(const double* a, long blocks, long n, const double* x, double* y) {
+void panel_gemv(const double* a, int blocks, long n, const double* x, double* y, int last) {
+  // Two partial sums while both sets of accumulators fit in the 16 vector registers.
   switch (blocks) {
-    case 1: kernel<1>(a, n, x, y); return true;
-    case 2: kernel<2>(a, n, x, y); return true;
-    case 3: kernel<3>(a, n, x, y); return true;
-    case 4: kernel<4>(a, n, x, y); return true;
-    case 5: kernel<5>(a, n, x, y); return true;
-    case 6: kernel<6>(a, n, x, y); return true;
-    case 7: kernel<7>(a, n, x, y); return true;
-    case 8: kernel<8>(a, n, x, y); return true;
-    default: return false;
+    case 1: kernel<1, 2>(a, n, x, y, last); return;
+    case 2: kernel<2, 2>(a, n, x, y, last); return;
+    case 3: kernel<3, 2>(a, n, x, y, last); return;
+    case 4: kernel<4, 2>(a, n, x, y, last); return;
+    case 5: kernel<5, 2>(a, n, x, y, last); return;
+    case 6: kernel<6, 2>(a, n, x, y, last); return;
+    case 7: kernel<7, 1>(a, n, x, y, last); return;
+    default: kernel<8, 1>(a, n, x, y, last); return;
   }
 }
-#else
-bool packed_gemv(const double*, long, long, const double*, double*) { return false; }
+#define MT_HAVE_PANEL_KERNEL 1
 #endif
 
 }  // namespace
 
 PackedMatrix::PackedMatrix(const Mat& M)
     : rows_(M.rows()), cols_(M.cols()), blocks_((M.rows() + 3) / 4) {
-  const long ld = 4 * blocks_;
-  data_.assign(std::size_t(ld * std::max(cols_, 1L)), 0.0);
-  for (long j = 0; j < cols_; ++j)
-    for (long i = 0; i < rows_; ++i) data_[std::size_t(j * ld + i)] = M(i, j);
+  data_.assign(std::size_t(4 * blocks_ * std::max(cols_, 1L)), 0.0);
+  for (long p0 = 0; p0 < blocks_; p0 += kPanelBlocks) {
+    const long pb = std::min(kPanelBlocks, blocks_ - p0), ld = 4 * pb;
+    double* panel = data_.data() + 4 * p0 * cols_;
+    for (long j = 0; j < cols_; ++j)
+      for (long i = 0; i < ld && 4 * p0 + i < rows_; ++i)
+        panel[j * ld + i] = M(4 * p0 + i, j);
+  }
 }
 
 void PackedMatrix::apply(const double* x, double* y) const {
-  if (packed_gemv(data_.data(), blocks_, cols_, x, y)) return;
-  // Large or non-GCC: the same column-ordered sums, plainly.
-  const long ld = 4 * blocks_;
-  std::fill(y, y + ld, 0.0);
-  for (long j = 0; j < cols_; ++j) {
-    const double xj = x[j];
-    const double* c = data_.data() + j * ld;
-    for (long i = 0; i < ld; ++i) y[i] += c[i] * xj;
+  for (long p0 = 0; p0 < blocks_; p0 += kPanelBlocks) {
+    const long pb = std::min(kPanelBlocks, blocks_ - p0);
+    const long rows = std::min(4 * pb, rows_ - 4 * p0);  // real rows of this panel
+    const double* panel = data_.data() + 4 * p0 * cols_;
+    double* out = y + 4 * p0;
+#ifdef MT_HAVE_PANEL_KERNEL
+    panel_gemv(panel, int(pb), cols_, x, out, int(rows - 4 * (pb - 1)));
+#else
+    // Non-GCC compilers: column-ordered sums, plainly.
+    const long ld = 4 * pb;
+    std::fill(out, out + rows, 0.0);
+    for (long j = 0; j < cols_; ++j)
+      for (long i = 0; i < rows; ++i) out[i] += panel[j * ld + i] * x[j];
+#endif
   }
 }
 

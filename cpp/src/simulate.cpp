@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
+#if defined(__x86_64__) || defined(_M_X64)
+#include <emmintrin.h>
+#endif
 
 #include "minimax_track/error.hpp"
 #include "minimax_track/linear_plant.hpp"
@@ -13,6 +18,26 @@ namespace {
 
 std::string str(long v) { return std::to_string(v); }
 
+// Index of the first NaN or Inf of p[0 .. n), or -1. The inputs are checked before every
+// run, so this is written to vectorise: per block of 256 an integer test of the exponent
+// bits (all ones for NaN and Inf), and only a block with a hit is searched.
+long first_non_finite(const double* p, long n) {
+  constexpr std::uint64_t kExp = 0x7ff0000000000000ULL;
+  for (long b = 0; b < n; b += 256) {
+    const long e = std::min(n, b + 256);
+    std::uint64_t hit = 0;
+    for (long i = b; i < e; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, p + i, sizeof bits);
+      hit |= std::uint64_t((bits & kExp) == kExp);
+    }
+    if (hit)
+      for (long i = b; i < e; ++i)
+        if (!std::isfinite(p[i])) return i;
+  }
+  return -1;
+}
+
 void check_series(const Series& s, const char* name, long rows, long cols, bool optional) {
   if (optional && s.rows == 0) return;
   if (s.rows != rows || s.cols != cols)
@@ -21,11 +46,10 @@ void check_series(const Series& s, const char* name, long rows, long cols, bool 
                                        ")");
   if (rows > 0 && s.data == nullptr)
     throw Error(ErrorCode::kShape, std::string(name) + " has no data");
-  const long count = rows * cols;
-  for (long i = 0; i < count; ++i)
-    if (!std::isfinite(s.data[i]))
-      throw Error(ErrorCode::kNotFinite, std::string(name) + " has a NaN or Inf entry at row " +
-                                             str(i / cols) + ", column " + str(i % cols));
+  const long i = first_non_finite(s.data, rows * cols);
+  if (i >= 0)
+    throw Error(ErrorCode::kNotFinite, std::string(name) + " has a NaN or Inf entry at row " +
+                                           str(i / cols) + ", column " + str(i % cols));
 }
 
 void check_vec(const Vec& v, const char* name, long size) {
@@ -36,7 +60,40 @@ void check_vec(const Vec& v, const char* name, long size) {
   if (!v.allFinite()) throw Error(ErrorCode::kNotFinite, std::string(name) + " has NaN or Inf entries");
 }
 
-void copy_row(const double* src, long n, double* dst) { std::copy(src, src + n, dst); }
+// Rows are a few doubles: an inline vector copy, not a call to memmove (which was a
+// quarter of the loop's time).
+void copy_row(const double* src, long n, double* dst) {
+  Eigen::Map<Vec>(dst, n) = Eigen::Map<const Vec>(src, n);
+}
+
+// A row of a recorded trajectory. Long runs (stream = true) write it with non-temporal
+// stores on x86-64: their trajectories are far larger than the caches and the loop does
+// not read them again, and an ordinary store first reads the line it writes (measured: 10 %
+// of a 200 000-step run). Short runs keep ordinary stores, so that their results stay in
+// the cache for whoever reads them next.
+void record_row(const double* src, long n, double* dst, bool stream) {
+#if defined(__x86_64__) || defined(_M_X64)
+  if (stream) {
+    for (long i = 0; i < n; ++i) {
+      long long bits;
+      std::memcpy(&bits, src + i, sizeof bits);
+      _mm_stream_si64(reinterpret_cast<long long*>(dst + i), bits);
+    }
+    return;
+  }
+#endif
+  (void)stream;
+  copy_row(src, n, dst);
+}
+
+// Non-temporal stores are weakly ordered: fence them before the results are handed on.
+void fence_records() {
+#if defined(__x86_64__) || defined(_M_X64)
+  _mm_sfence();
+#endif
+}
+
+constexpr double kStreamBytes = 8.0 * 1024 * 1024;  // "far larger than the caches" above
 
 }  // namespace
 
@@ -100,10 +157,7 @@ ClosedLoop::ClosedLoop(const PlantModel& model, const Mat& V, const ControllerGa
     P_ = PackedMatrix(P);
     M_ = PackedMatrix(M);
     Cr_ = PackedMatrix(pl.Cr);
-    q_ = Vec::Zero(m + n + nd + nv);
-    bx_ = Vec::Zero(P_.padded_rows());
-    by_ = Vec::Zero(M_.padded_rows());
-    br_ = Vec::Zero(Cr_.padded_rows());
+    for (Vec& q : q_) q = Vec::Zero(m + n + nd + nv);
   }
   x_ = Vec::Zero(n);
   xn_ = Vec::Zero(n);
@@ -115,8 +169,6 @@ ClosedLoop::ClosedLoop(const PlantModel& model, const Mat& V, const ControllerGa
   sv_ = Vec::Zero(nv);
   y_ = Vec::Zero(p);
   yr_ = Vec::Zero(r);
-  r0_ = Vec::Zero(r);
-  r1_ = Vec::Zero(r);
   ut_ = Vec::Zero(m);
   e_ = Vec::Zero(r);
 }
@@ -136,80 +188,99 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
   const long N = in.N();
   Rng rng_w(seed, 0), rng_v(seed, 1);
 
-  // Linear: x, dw, v live in q_ = [ut; x; dw; v]; otherwise in x_, dw_, vk_.
-  double* x = Linear ? q_.data() + m : x_.data();
-  double* dw = Linear ? q_.data() + m + n : dw_.data();
-  double* v = Linear ? q_.data() + m + n + nd : vk_.data();
-  auto track = [&]() {
+  // Linear: x_k, dw_k, v_k live in q = [ut; x; dw; v], two of them alternating so that
+  // [B A G] q_k can write x_{k+1} straight into q_{k+1}. Otherwise in x_, dw_, vk_.
+  double* q = Linear ? q_[0].data() : nullptr;
+  double* x = Linear ? q + m : x_.data();
+  auto place = [&](long k) {  // the buffers of step k (linear)
+    q = q_[k & 1].data();
+    x = q + m;
+  };
+  double* dw = Linear ? q + m + n : dw_.data();
+  double* v = Linear ? q + m + n + nd : vk_.data();
+  // The tracking output of x_k, written where it is recorded when it is.
+  auto track = [&](long k) -> const double* {
+    double* yr = rec.yr ? rec.yr + k * r : yr_.data();
     if constexpr (Linear) {
-      Cr_.apply(q_.data() + m, br_.data());
-      yr_ = br_.head(r);
+      Cr_.apply(x, yr);
     } else {
       pm.track(x_, yr_);
+      if (rec.yr) copy_row(yr_.data(), r, yr);
     }
+    return yr;
   };
+  auto score = [&](long k, const double* yr) {  // e_k = yr_k - r_k
+    if (!metrics && !rec.e) return;
+    const double* rk = in.r.row(k);
+    double* e = rec.e ? rec.e + k * r : e_.data();
+    for (long i = 0; i < r; ++i) e[i] = yr[i] - rk[i];
+    if (metrics) metrics->add(k, e);
+  };
+  const double recorded = double(N) * double(rec.x ? n : 0) + double(N) * double(rec.z ? na : 0) +
+                          double(N) * double(rec.u ? m : 0);
+  const bool stream = 8.0 * recorded > kStreamBytes;
 
   if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
   else std::fill(x, x + n, 0.0);
   if (in.z0.size()) ctrl_.reset(in.z0); else ctrl_.reset();
   const bool rotate = in.d_frame.enabled && !in.d.empty();
+  const bool w_noise = in.w_noise.active(), v_noise = in.v_noise.active();
 
   for (long k = 0; k < N; ++k) {
+    if constexpr (Linear) {
+      dw = q + m + n;
+      v = dw + nd;
+    }
     // Disturbances of this step, in the plant's frame.
     if (in.d.empty()) dk_.setZero();
     else if (rotate) in.d_frame.rotate(x, in.d.row(k), dk_.data(), nd);
     else copy_row(in.d.row(k), nd, dk_.data());
     if (in.w.empty()) wk_.setZero(); else copy_row(in.w.row(k), nd, wk_.data());
-    in.w_noise.add_sample(rng_w, wk_.data(), sw_);
+    if (w_noise) in.w_noise.add_sample(rng_w, wk_.data(), sw_);
     for (long i = 0; i < nd; ++i) dw[i] = dk_(i) + wk_(i);
     if (in.v.empty()) std::fill(v, v + nv, 0.0); else copy_row(in.v.row(k), nv, v);
-    in.v_noise.add_sample(rng_v, v, sv_);
+    if (v_noise) in.v_noise.add_sample(rng_v, v, sv_);
 
-    // Measurement and tracking output of x_k.
+    // Measurement (into the controller) and tracking output of x_k.
+    double* y = ctrl_.measurement();
     if constexpr (Linear) {
-      M_.apply(q_.data() + m, by_.data());
-      y_ = by_.head(p);
+      M_.apply(x, y);
     } else {
       pm.measure(x_, dw_, y_);
       if (nv > 0) y_.noalias() += V_ * vk_;
+      copy_row(y_.data(), p, y);
     }
-    track();
-    copy_row(in.r.row(k), r, r0_.data());
-    copy_row(in.r.row(k + 1), r, r1_.data());
-    if (rec.x) copy_row(x, n, rec.x + k * n);
-    if (rec.yr) copy_row(yr_.data(), r, rec.yr + k * r);
-    if (metrics) {
-      e_ = yr_ - r0_;
-      metrics->add(k, e_.data());
-    }
+    if (rec.x) record_row(x, n, rec.x + k * n, stream);
+    score(k, track(k));
 
-    ctrl_.step_unchecked(y_, r0_, r1_, ut_);
+    double* refs = ctrl_.references();
+    copy_row(in.r.row(k + 1), r, refs);
+    copy_row(in.r.row(k), r, refs + r);
+    ctrl_.step_in_place();
+    const double* ut = ctrl_.input();
 
-    if (rec.z) copy_row(ctrl_.estimate().data(), na, rec.z + k * na);
-    if (rec.u) copy_row(ut_.data(), m, rec.u + k * m);
-    if (rec.y) copy_row(y_.data(), p, rec.y + k * p);
+    if (rec.z) record_row(ctrl_.estimate().data(), na, rec.z + k * na, stream);
+    if (rec.u) record_row(ut, m, rec.u + k * m, stream);
+    if (rec.y) copy_row(y, p, rec.y + k * p);
     if (rec.d) copy_row(dk_.data(), nd, rec.d + k * nd);
     if (rec.w) copy_row(wk_.data(), nd, rec.w + k * nd);
     if (rec.v) copy_row(v, nv, rec.v + k * nv);
 
     if constexpr (Linear) {
-      q_.head(m) = ut_;
-      P_.apply(q_.data(), bx_.data());
-      q_.segment(m, n) = bx_.head(n);
+      copy_row(ut, m, q);
+      const double* qk = q;
+      place(k + 1);
+      P_.apply(qk, x);
     } else {
+      copy_row(ut, m, ut_.data());
       pm.step(x_, ut_, dw_, xn_);
       x_.swap(xn_);
       x = x_.data();  // swap exchanged the buffers
     }
   }
-  track();
   if (rec.x) copy_row(x, n, rec.x + N * n);
-  if (rec.yr) copy_row(yr_.data(), r, rec.yr + N * r);
-  if (metrics) {
-    copy_row(in.r.row(N), r, r0_.data());
-    e_ = yr_ - r0_;
-    metrics->add(N, e_.data());
-  }
+  score(N, track(N));
+  if (stream) fence_records();
 }
 
 SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
@@ -222,9 +293,10 @@ SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimIn
   SimResult res;
   res.x.resize(N + 1, pm.n());
   res.yr.resize(N + 1, pm.r());
+  res.e.resize(N + 1, pm.r());
   res.z.resize(N, gains.na());
   res.u.resize(N, pm.m());
-  SimRecord rec{res.x.data(), res.z.data(), res.u.data(), res.yr.data()};
+  SimRecord rec{res.x.data(), res.z.data(), res.u.data(), res.yr.data(), res.e.data()};
   if (record_signals) {
     res.y.resize(N, pm.p());
     res.d.resize(N, pm.nd());
@@ -242,7 +314,8 @@ SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimIn
 
 void simulate_into(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
                    std::uint64_t seed, const PlantModel* model, Eigen::Ref<RowMat> x,
-                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr) {
+                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr,
+                   Eigen::Ref<RowMat> e) {
   plant.validate();
   LinearPlant linear(plant);
   const PlantModel& pm = model ? *model : static_cast<const PlantModel&>(linear);
@@ -258,7 +331,8 @@ void simulate_into(const Plant& plant, const ControllerGains& gains, const SimIn
   need(z, "out.z", N, gains.na());
   need(u, "out.u", N, pm.m());
   need(yr, "out.yr", N + 1, pm.r());
-  SimRecord rec{x.data(), z.data(), u.data(), yr.data()};
+  need(e, "out.e", N + 1, pm.r());
+  SimRecord rec{x.data(), z.data(), u.data(), yr.data(), e.data()};
   ClosedLoop loop(pm, plant.V, gains);
   loop.run(in, seed, rec, nullptr);
 }

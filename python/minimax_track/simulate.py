@@ -60,18 +60,26 @@ class SimulationResult:
         z = raw["z"]
         self._z = z
         self.N = r.shape[0] - 1
-        self.t = np.arange(self.N + 1) * (dt if dt else 1.0)
+        self._dt = dt if dt else 1.0
+        self._t = None
         self.x = raw["x"]
         self.xhat = z[:, :n]
         self.dhat = z[:, n:]
         self.u = raw["u"]
         self.yr = raw["yr"]
         self.r = r
-        self.e = self.yr - r
+        self.e = raw["e"]
         self.y = raw.get("y")
         self.d = raw.get("d")
         self.w = raw.get("w")
         self.v = raw.get("v")
+
+    @property
+    def t(self):
+        """(N+1,) sample times (computed on first use)."""
+        if self._t is None:
+            self._t = np.arange(self.N + 1) * self._dt
+        return self._t
 
     def metrics(self, window=None, steady_window=None):
         """:func:`minimax_track.metrics.tracking_metrics` of ``e``."""
@@ -226,12 +234,10 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
             raise InputError(f"out must be a SimulationResult, got {type(out).__name__}")
         if record_signals:
             raise InputError("out= cannot be combined with record_signals=True")
+        # The C++ core checks every buffer's shape against this run (out.yr, out.e: r's).
         _core.simulate_into(gains=gains, seed=_seed(seed), x=out.x, z=out._z, u=out.u,
-                            yr=out.yr, **kwargs)
-        if out.r.shape != r_arr.shape:
-            raise InputError(f"out holds a run with r of shape {out.r.shape}, got {r_arr.shape}")
+                            yr=out.yr, e=out.e, **kwargs)
         out.r = r_arr
-        np.subtract(out.yr, r_arr, out=out.e)
         return out
     raw = _core.simulate(gains=gains, seed=_seed(seed), record_signals=bool(record_signals),
                          **kwargs)

@@ -62,28 +62,36 @@ class Controller {
   /// Same as reset(zp).
   void set_state(const Vec& zp) { reset(zp); }
   /// The updated estimate z = [xhat; dhat] of the last step (zero before the first).
-  Eigen::VectorBlock<const Vec> estimate() const { return s2_.head(g_.na()); }
+  Eigen::VectorBlock<const Vec> estimate() const { return s2_.segment(2 * g_.r(), g_.na()); }
 
   /// One sample: measurement y (p), references r_k (r) and r_{k+1} (r); writes the input
   /// ut (size m, must be presized) and advances the state. Sizes are checked (cheap), so a
   /// wrong size throws kShape instead of corrupting memory.
   void step(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut);
 
-  /// As step(), for callers that have already checked the sizes (the simulator's loop).
+  /// As step(), for callers that have already checked the sizes.
   void step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut);
+
+  // In-place stepping for the simulator's loop, without copies in and out: write y_k into
+  // measurement() (p entries), r_{k+1} and r_k into references() (2r entries, r_{k+1}
+  // first), call step_in_place(), read ut_k from input() (m entries) and the updated
+  // estimate from estimate(). step() is these calls with copies.
+  double* measurement() { return s1_.data() + g_.na(); }
+  double* references() { return s2_.data(); }
+  void step_in_place();
+  const double* input() const { return s2_.data() + 2 * g_.r() + g_.na(); }
 
  private:
   ControllerGains g_;
   // The three stages as one product each (few, larger products are faster than many
-  // small ones at these sizes; the result differs from the formulas above by rounding):
-  //   z  = [I - L Ca, L] [zp; y]
-  //   ut = [-Kx, Kd, Kr - KS2, KS2] [z; r_{k+1}; r_k]
-  //   zp = [Aa, Ba] [z; ut]
+  // small ones at these sizes; the result differs from the formulas above by rounding),
+  // laid out so that every product reads and writes contiguous slices:
+  //   s1 = [zp; y],  s2 = [r_{k+1}; r_k; z; ut]
+  //   z  = [I - L Ca, L] s1                           -> s2.z
+  //   ut = [Kr - KS2, KS2, -Kx, Kd] [r_{k+1}; r_k; z] -> s2.ut
+  //   zp = [Aa, Ba] [z; ut]                           -> s1.zp
   PackedMatrix Mz_, Ku_, Mp_;
-  Vec s1_;  // [zp; y]
-  Vec s2_;  // [z; r_{k+1}; r_k]
-  Vec s3_;  // [z; ut]
-  Vec bz_, bu_, bp_;  // padded outputs of the three products
+  Vec s1_, s2_;
 };
 
 }  // namespace mt

@@ -57,6 +57,7 @@ struct SimRecord {
   double* z = nullptr;   ///< N x (n + nd): [xhat; dhat] after the measurement update
   double* u = nullptr;   ///< N x m
   double* yr = nullptr;  ///< (N+1) x r
+  double* e = nullptr;   ///< (N+1) x r, the tracking error yr_k - r_k
   double* y = nullptr;   ///< N x p (with V v)
   double* d = nullptr;   ///< N x nd, d_k in the plant's frame
   double* w = nullptr;   ///< N x nd, w_k applied (samples + noise)
@@ -95,28 +96,28 @@ class ClosedLoop {
   PackedMatrix P_;   // linear: [B A G], n x (m + n + nd)
   PackedMatrix M_;   // linear: [C H V], p x (n + nd + nv)
   PackedMatrix Cr_;  // linear: Cr
-  Vec q_;            // linear: [ut; x; dw; v]
-  Vec bx_, by_, br_; // linear: padded outputs of the three products
-  Vec x_, xn_, dk_, wk_, dw_, vk_, sw_, sv_, y_, yr_, r0_, r1_, ut_, e_;
+  Vec q_[2];         // linear: [ut; x; dw; v] of even and odd steps
+  Vec x_, xn_, dk_, wk_, dw_, vk_, sw_, sv_, y_, yr_, ut_, e_;
 };
 
 /// The trajectories of one run (see SimRecord for the shapes).
 struct SimResult {
-  RowMat x, z, u, yr, y, d, w, v;
+  RowMat x, z, u, yr, e, y, d, w, v;
 };
 
 /// One closed-loop run of `plant` (equation (1)) or, when model is given, of that model
-/// (with the plant's V for the measurement noise). Checks all inputs first. x, z, u, yr are
-/// always recorded; y, d, w, v only when record_signals (they double the memory).
+/// (with the plant's V for the measurement noise). Checks all inputs first. x, z, u, yr, e
+/// are always recorded; y, d, w, v only when record_signals (they double the memory).
 SimResult simulate(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
                    std::uint64_t seed = 0, const PlantModel* model = nullptr,
                    bool record_signals = true);
 
 /// The same run written into caller-owned row-major buffers x (N+1) x n_model,
-/// z N x (n + nd), u N x m, yr (N+1) x r (shapes checked: kShape), so that repeated runs of
-/// one length reuse their memory instead of paying for fresh pages each time.
+/// z N x (n + nd), u N x m, yr and e (N+1) x r (shapes checked: kShape), so that repeated
+/// runs of one length reuse their memory instead of paying for fresh pages each time.
 void simulate_into(const Plant& plant, const ControllerGains& gains, const SimInputs& in,
                    std::uint64_t seed, const PlantModel* model, Eigen::Ref<RowMat> x,
-                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr);
+                   Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u, Eigen::Ref<RowMat> yr,
+                   Eigen::Ref<RowMat> e);
 
 }  // namespace mt
