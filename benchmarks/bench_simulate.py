@@ -8,22 +8,37 @@ Monte Carlo throughput on 1 and 2 threads. Medians over repeats.
 Targets (issue 3): >= 50x the numpy loop, >= 10x forced_response, >= 1e6 steps/s on one
 core, >= 1.8x from the second thread.
 
+The second thread can only give what the machine gives: the same rounds also time a
+compute-bound peer (numpy matrix products on one BLAS thread, the GIL released) on 1 and 2
+Python threads, so that Monte Carlo's scaling can be read against the machine's own.
+(Virtual CPUs that share a physical core, or a busy host, give that peer 1.3-1.7x.)
+
+    python benchmarks/bench_simulate.py [--quick]         # after pip install .
     MINIMAX_TRACK_CORE_DIR=build/<dir> PYTHONPATH=python python benchmarks/bench_simulate.py
 """
 
 import argparse
 import os
 import statistics
+import sys
+import threading
 import time
 import types
 
-import numpy as np
+import _timing
 
-from minimax_track import Plant, dlqe_filter, dlqr
-from minimax_track.closed_loop import closed_loop_statespace
-from minimax_track.monte_carlo import monte_carlo
-from minimax_track.signals import GaussianNoise
-from minimax_track.simulate import simulate
+if __name__ == "__main__":  # BLAS threads are fixed when numpy is imported
+    _ARGS = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.splitlines()[0])
+                                    ).parse_args()
+    _timing.pin_blas_threads(_ARGS.blas_threads)
+
+import numpy as np  # noqa: E402
+
+from minimax_track import Plant, dlqe_filter, dlqr  # noqa: E402
+from minimax_track.closed_loop import closed_loop_statespace  # noqa: E402
+from minimax_track.monte_carlo import monte_carlo  # noqa: E402
+from minimax_track.signals import GaussianNoise  # noqa: E402
+from minimax_track.simulate import simulate  # noqa: E402
 
 N_X, N_U, N_D, N_Y, N_R = 14, 4, 3, 14, 4
 
@@ -86,13 +101,24 @@ def timed(fn):
     return time.perf_counter() - w0, time.process_time() - c0
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer steps and rounds")
-    ap.add_argument("--rounds", type=int, default=None, help="rounds of every measurement")
-    args = ap.parse_args()
+def blas_work(a, count):
+    """The compute-bound peer: count products of a with itself (numpy releases the GIL)."""
+    for _ in range(count):
+        a @ a
+
+
+def on_threads(fn, threads):
+    """Runs fn on `threads` Python threads at once and waits for all."""
+    pool = [threading.Thread(target=fn) for _ in range(threads)]
+    for t in pool:
+        t.start()
+    for t in pool:
+        t.join()
+
+
+def main(args):
     q = args.quick
-    rounds = args.rounds or (3 if q else 5)
+    rounds = _timing.repeats_of(args)
     plant, des, Aa, Ca = quad_sized()
 
     import control
@@ -123,6 +149,12 @@ def main():
         "mt.monte_carlo, 1 thread": (R * N_mc, lambda: monte_carlo(plant, des, threads=1, **mc_kw)),
         "mt.monte_carlo, 2 threads": (R * N_mc, lambda: monte_carlo(plant, des, threads=2, **mc_kw)),
     }
+    # The machine's own scaling: the same work per thread on 1 and on 2 threads ("steps" are
+    # products of 256 x 256 matrices).
+    a, count = np.random.default_rng(0).standard_normal((256, 256)), 40 if q else 150
+    cases["numpy products, 1 thread"] = (count, lambda: on_threads(lambda: blas_work(a, count), 1))
+    cases["numpy products, 2 threads"] = (2 * count,
+                                          lambda: on_threads(lambda: blas_work(a, count), 2))
     for _, fn in cases.values():  # warm-up
         fn()
     # Interleaved rounds, so that a change of machine load hits every case alike.
@@ -134,9 +166,9 @@ def main():
             wall[name].append(w)
             cpu[name].append(c)
 
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"closed loop: n={N_X}, m={N_U}, nd={N_D}, p={N_Y}, r={N_R}; "
-          f"{os.cpu_count()} CPU(s), load average {load:.2f}; medians of {rounds} rounds")
+    print(f"closed loop: n={N_X}, m={N_U}, nd={N_D}, p={N_Y}, r={N_R}; medians of {rounds} "
+          f"interleaved rounds; {_timing.machine_line()}; "
+          f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(default)')}")
     print(f"{'what':<28} {'steps':>8} {'wall s':>9} {'steps/s':>10} {'cpu s':>9} {'steps/cpu-s':>12}")
     rate, cpu_rate = {}, {}
     for name, (steps, _) in cases.items():
@@ -157,9 +189,12 @@ def main():
     two, one = rate["mt.monte_carlo, 2 threads"], rate["mt.monte_carlo, 1 thread"]
     busy = statistics.median(cpu["mt.monte_carlo, 2 threads"]) / statistics.median(
         wall["mt.monte_carlo, 2 threads"])
+    peer = rate["numpy products, 2 threads"] / rate["numpy products, 1 thread"]
     print(f"  Monte Carlo 2 / 1 threads      {two / one:7.2f}x   target >= 1.8x "
-          f"(2-thread run used {busy:.2f} CPUs on average; < 1.8 means the machine was busy)")
+          f"(2-thread run used {busy:.2f} CPUs on average)")
+    print(f"  the machine: numpy 2 / 1 thr.  {peer:7.2f}x   (compute-bound peer; Monte Carlo "
+          f"reaches {two / one / peer:.0%} of it)")
 
 
 if __name__ == "__main__":
-    main()
+    main(_ARGS)

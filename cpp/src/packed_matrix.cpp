@@ -47,7 +47,8 @@ __attribute__((always_inline)) inline void kernel(const double* a, long n, const
 
 // x86-64-v3 is AVX2 with FMA (AVX2 alone has no FMA and leaves a multiply and a dependent
 // add per column).
-#if defined(__x86_64__) && defined(__ELF__)
+// (The arch= form needs GCC 11; Clang and older GCC get the baseline build only.)
+#if defined(__x86_64__) && defined(__ELF__) && !defined(__clang__) && __GNUC__ >= 11
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void panel_gemv(const double* a, int blocks, long n, const double* x, double* y, int last) {
