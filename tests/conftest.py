@@ -6,6 +6,13 @@ import pytest
 import minimax_track as mt
 
 
+def random_dynamics(rng, n, m, nd, r, radius):
+    """Gaussian A (scaled to spectral radius ``radius``), B, G, Cr, drawn in that order."""
+    A = rng.standard_normal((n, n))
+    A *= radius / max(abs(np.linalg.eigvals(A)))
+    return A, rng.standard_normal((n, m)), rng.standard_normal((n, nd)), rng.standard_normal((r, n))
+
+
 def random_plant(seed, n=6, m=3, nd=2, r=2, p=None, rho=1.05, measure_all=True):
     """A random plant of equation (1) meeting the paper's assumptions.
 
@@ -13,11 +20,7 @@ def random_plant(seed, n=6, m=3, nd=2, r=2, p=None, rho=1.05, measure_all=True):
     matters); C measures every state when ``measure_all`` (so [x; d] is detectable).
     """
     rng = np.random.default_rng(seed)
-    A = rng.standard_normal((n, n))
-    A *= rho / max(abs(np.linalg.eigvals(A)))
-    B = rng.standard_normal((n, m))
-    G = rng.standard_normal((n, nd))
-    Cr = rng.standard_normal((r, n))
+    A, B, G, Cr = random_dynamics(rng, n, m, nd, r, rho)
     if measure_all:
         p = n if p is None else p
         C = np.vstack([np.eye(n), rng.standard_normal((p - n, n))]) if p > n else np.eye(n)

@@ -5,7 +5,7 @@ test_monte_carlo / test_closed_loop files), plus checks of the builders themselv
 (Kx, KS2, Kr, Kd, L), built without minimax_track.design: Kx from dlqr, L from
 dlqe_filter on the augmented model [[A, G], [0, I]], [C, H], and the steady-state gains
 Kr = F^-1, Kd = -F^-1 Cr (I - phi)^-1 G (square F), which give zero steady-state error
-for constant r and d. ``real_design(plant)`` uses minimax_track.design when it exists.
+for constant r and d. ``real_design(plant)`` is minimax_track.design with simple weights.
 """
 
 import types
@@ -13,18 +13,15 @@ import types
 import numpy as np
 import pytest
 
-import minimax_track
+from conftest import random_dynamics
 from minimax_track import Plant, dlqe_filter, dlqr
+from minimax_track.design import Weights, design
 
 
 def random_plant(seed=0, n=4, m=2, nd=2, r=2, p=4, nv=None, radius=0.9, dt=None):
     """A random plant of equation (1) with spectral radius ``radius`` and V = I (p x p)."""
     rng = np.random.default_rng(seed)
-    A = rng.standard_normal((n, n))
-    A *= radius / max(abs(np.linalg.eigvals(A)))
-    B = rng.standard_normal((n, m))
-    G = rng.standard_normal((n, nd))
-    Cr = rng.standard_normal((r, n))
+    A, B, G, Cr = random_dynamics(rng, n, m, nd, r, radius)
     C = rng.standard_normal((p, n))
     H = rng.standard_normal((p, nd))
     V = np.eye(p) if nv is None else rng.standard_normal((p, nv))
@@ -58,15 +55,7 @@ def stand_in(plant, seed=1, qw=0.1, ks2_scale=0.3):
 
 
 def real_design(plant, **weights):
-    """minimax_track.design of ``plant`` with simple weights, or pytest.skip when the design
-    module does not exist yet."""
-    # The lead exports design from the package; until then the submodule may exist alone.
-    try:
-        from minimax_track.design import Weights, design
-    except ImportError as exc:
-        if not hasattr(minimax_track, "design"):
-            pytest.skip(f"minimax_track.design is not available yet (lead's part): {exc}")
-        raise
+    """minimax_track.design of ``plant`` with simple weights."""
     n, nd, m, r, nv = plant.n, plant.nd, plant.m, plant.r, plant.nv
     w = Weights(Ru=weights.get("Ru", np.eye(m)), Rd=weights.get("Rd", np.eye(2 * nd)),
                 Q2=weights.get("Q2", 10 * np.eye(r)), Qw=weights.get("Qw", 0.1 * np.eye(nd)),
