@@ -11,7 +11,6 @@ for constant r and d. ``real_design(plant)`` is minimax_track.design with simple
 import types
 
 import numpy as np
-import pytest
 
 from conftest import random_dynamics
 from minimax_track import Plant, dlqe_filter, dlqr
