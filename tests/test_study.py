@@ -45,6 +45,13 @@ def design_point(rd, seed, gamma_max=1e8):
     return {**design_row(d), **metrics_row(res)}
 
 
+def blas_point(i):
+    """The BLAS threads numpy would use inside a worker (threadpoolctl's view)."""
+    from threadpoolctl import threadpool_info
+    pools = [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
+    return {"blas": min(pools) if pools else -1}
+
+
 # -- spaces ------------------------------------------------------------------------------
 
 def test_grid_is_the_full_product_with_the_last_axis_fastest():
@@ -140,6 +147,27 @@ def test_local_threads_processes_serial_and_dask_give_the_same_table(tmp_path):
     # the stored tables equal the returned ones
     _same_table(ResultStore(tmp_path / "d").read().set_index("point_id").loc[
         on_dask["point_id"]].reset_index()[on_dask.columns], on_dask)
+
+
+def test_local_workers_limit_blas_threads_and_restore_them():
+    """Two local workers: numpy's BLAS gets cpu_count // 2 threads ("auto") or the given
+    number inside the workers, and the calling process gets its own setting back."""
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    before = blas_point(0)["blas"]
+    if before < 0:
+        pytest.skip("numpy has no BLAS thread pool that threadpoolctl can see")
+    space = Grid(i=list(range(4)))
+    auto = max(1, (os.cpu_count() or 1) // 2)
+    for executor in ("threads", "processes"):
+        for option, expected in (("auto", auto), (1, 1), (2, 2)):
+            table = run_study(blas_point, space, workers=2, executor=executor,
+                              blas_threads=option, progress=False)
+            assert list(table["status"]) == ["ok"] * 4, table
+            assert list(table["blas"]) == [expected] * 4, (executor, option)
+    assert blas_point(0)["blas"] == before
+    assert threadpoolctl.threadpool_info()  # still loaded and usable
+    with pytest.raises(mt.InputError, match="blas_threads"):
+        run_study(blas_point, space, workers=2, blas_threads=0, progress=False)
 
 
 def test_infeasible_points_are_recorded_and_not_rerun(tmp_path):

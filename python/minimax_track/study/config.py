@@ -11,6 +11,7 @@ Format (every table but ``[study]`` optional; the space is fixed x grid x random
     flush_interval = 0.0          # seconds between result writes (0: every point)
     retry_errors = false          # on resume, also rerun points that failed
     retries = 2
+    blas_threads = "auto"         # numpy BLAS threads per local worker ("auto": cores / workers)
 
     [fixed]                       # passed unchanged to every point
     duration = 30.0
@@ -49,7 +50,7 @@ else:  # pragma: no cover - Python 3.10
         tomllib = None
 
 _STUDY_KEYS = {"function", "out", "workers", "executor", "scheduler", "flush_interval",
-               "retry_errors", "retries", "progress"}
+               "retry_errors", "retries", "progress", "blas_threads"}
 _TABLES = {"study", "fixed", "grid", "random"}
 _DISTS = {"uniform": Uniform, "loguniform": LogUniform, "normal": Normal, "integers": Integers}
 
@@ -130,7 +131,7 @@ class StudyConfig:
             if study["executor"] not in EXECUTORS:
                 raise InputError(f"[study] executor must be one of {EXECUTORS}")
             opts["executor"] = study["executor"]
-        for key in ("flush_interval", "retry_errors", "retries", "progress"):
+        for key in ("flush_interval", "retry_errors", "retries", "progress", "blas_threads"):
             if key in study:
                 opts[key] = study[key]
         self.options = opts

@@ -9,6 +9,7 @@ the next run retries it.
 """
 
 import concurrent.futures as cf
+import contextlib
 import os
 import threading
 import time
@@ -132,6 +133,33 @@ def _window(n):
     return max(4, 4 * n)
 
 
+def _blas_threads(blas_threads, nworkers):
+    """BLAS threads per worker, or None to leave the libraries alone."""
+    if blas_threads is None:
+        return None
+    if blas_threads == "auto":
+        # Each worker's numpy would otherwise start a BLAS thread per core: workers x cores
+        # threads on small products (measured: 2 thread workers 1.17x a plain loop instead
+        # of 1.58x on 2 cores).
+        return max(1, (os.cpu_count() or 1) // nworkers) if nworkers > 1 else None
+    if isinstance(blas_threads, bool) or not isinstance(blas_threads, int) or blas_threads < 1:
+        raise InputError(f'blas_threads must be "auto", None or an integer >= 1, got {blas_threads!r}')
+    return blas_threads
+
+
+def _limit_blas(threads):
+    """Limit of the process's BLAS/OpenMP pools (threadpoolctl); a context manager."""
+    if threads is None:
+        return contextlib.nullcontext()
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=threads)
+
+
+def _init_process_worker(threads):
+    """ProcessPoolExecutor initializer: the limit holds for the worker's lifetime."""
+    _limit_blas(threads).__enter__()
+
+
 def _run_serial(fn, todo, sink):
     for pid, params in todo:
         sink.add(evaluate(fn, params, pid))
@@ -239,7 +267,7 @@ def _table(rows, ids, names):
 
 def run_study(fn, space, *, out=None, workers=None, executor="threads", client=None,
               resume=True, retry_errors=False, progress=None, flush_interval=0.0,
-              retries=2, compact=True, desc="study"):
+              retries=2, compact=True, desc="study", blas_threads="auto"):
     """Evaluate ``fn(**point)`` at every point of ``space``; one row per point.
 
     Parameters
@@ -287,6 +315,11 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
         Merge the Parquet parts into one when the study completes.
     desc : str
         Label of the progress bar.
+    blas_threads : "auto", int or None
+        Threads of numpy's BLAS (and OpenMP) in each local worker, set with threadpoolctl
+        for the study's duration: "auto" (default) gives ``cpu_count // workers`` when
+        there are several workers (no limit with one), None leaves them alone. Dask workers
+        are limited to 1 by Dask's own configuration.
 
     Returns
     -------
@@ -307,6 +340,7 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
         raise InputError(f"workers must be >= 1, got {workers!r}")
     if not callable(fn):
         raise InputError(f"the point function must be callable, got {type(fn).__name__}")
+    blas = _blas_threads(blas_threads, nworkers)
 
     store = None if out is None else ResultStore(out)
     rows = {}
@@ -345,11 +379,13 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
         elif executor == "serial" or nworkers == 1 and executor == "threads":
             _run_serial(fn, todo, sink)
         elif executor == "threads":
-            _run_pool(lambda: cf.ThreadPoolExecutor(nworkers, thread_name_prefix="mt-study"),
-                      nworkers, fn, todo, sink, int(retries))
+            with _limit_blas(blas):  # the pools are the process's: limit them here
+                _run_pool(lambda: cf.ThreadPoolExecutor(nworkers, thread_name_prefix="mt-study"),
+                          nworkers, fn, todo, sink, int(retries))
         else:
-            _run_pool(lambda: cf.ProcessPoolExecutor(nworkers), nworkers, fn, todo, sink,
-                      int(retries))
+            _run_pool(lambda: cf.ProcessPoolExecutor(nworkers, initializer=_init_process_worker,
+                                                     initargs=(blas,)),
+                      nworkers, fn, todo, sink, int(retries))
         finished = True
     finally:
         sink.close()  # also on KeyboardInterrupt: what has arrived is kept
