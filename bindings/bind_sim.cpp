@@ -227,6 +227,7 @@ static mt_bind::Register reg([](py::module_& m) {
             out["z"] = py::cast(std::move(res.z));
             out["u"] = py::cast(std::move(res.u));
             out["yr"] = py::cast(std::move(res.yr));
+            out["e"] = py::cast(std::move(res.e));
           }
           return out;
         },

@@ -45,6 +45,7 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
     res.z.resize(T * N, na);
     res.u.resize(T * N, m);
     res.yr.resize(T * (N + 1), r);
+    res.e.resize(T * (N + 1), r);
   }
 
   long threads = opt.threads > 0 ? opt.threads : long(std::thread::hardware_concurrency());
@@ -66,6 +67,7 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
           rec.z = N ? res.z.data() + t * N * na : nullptr;
           rec.u = N ? res.u.data() + t * N * m : nullptr;
           rec.yr = res.yr.data() + t * (N + 1) * r;
+          rec.e = res.e.data() + t * (N + 1) * r;
         }
         MetricsAccumulator acc(r, N + 1, opt.window, opt.steady);
         loops[j]->run(in, realisation_seed(opt.seed, std::uint64_t(i)), rec, &acc);

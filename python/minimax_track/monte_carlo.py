@@ -57,7 +57,7 @@ class MonteCarloResult:
             self.dhat = z[..., n:]
             self.u = raw["u"].reshape(shape + (N, -1))
             self.yr = raw["yr"].reshape(shape + (N + 1, nr))
-            self.e = self.yr - r_arr
+            self.e = raw["e"].reshape(shape + (N + 1, nr))
 
     def __repr__(self):
         return f"MonteCarloResult(shape={self.rms.shape}, N={self.N}, trajectories={self.x is not None})"

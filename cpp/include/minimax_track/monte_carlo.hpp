@@ -22,11 +22,11 @@ struct MonteCarloOptions {
 
 /// Results for D designs and R realisations, task t = j R + i. Metrics are (D R) x r;
 /// trajectories, when kept, are stacked row blocks: x ((D R (N+1)) x n), z ((D R N) x na),
-/// u ((D R N) x m), yr ((D R (N+1)) x r).
+/// u ((D R N) x m), yr and e = yr - r ((D R (N+1)) x r).
 struct MonteCarloResult {
   long designs = 0, realisations = 0, N = 0;
   RowMat rms, max_abs, steady_state;
-  RowMat x, z, u, yr;
+  RowMat x, z, u, yr, e;
 };
 
 /// Runs D x R closed loops (checks every input first; throws before starting threads).
