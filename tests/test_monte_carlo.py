@@ -35,6 +35,19 @@ def test_identical_for_any_thread_count(setup):
         np.testing.assert_array_equal(other.steady_state, runs[0].steady_state)
 
 
+def test_zero_steps_keep_trajectory_shapes(setup):
+    """N = 0: x and yr hold x_0 and yr_0, the per-step arrays are empty."""
+    plant, des, kw = setup
+    r0 = kw["r"][:1]
+    mc = monte_carlo(plant, des, r0, w=kw["w"], v=kw["v"], x0=kw["x0"], realisations=3,
+                     threads=2, trajectories=True)
+    assert mc.x.shape == (3, 1, plant.n) and mc.u.shape == (3, 0, plant.m)
+    np.testing.assert_array_equal(mc.x[:, 0], np.broadcast_to(kw["x0"], (3, plant.n)))
+    assert mc.xhat.shape == (3, 0, plant.n) and mc.dhat.shape == (3, 0, plant.nd)
+    assert mc.e.shape == (3, 1, plant.r)
+    np.testing.assert_array_equal(mc.e[:, 0], mc.yr[:, 0] - r0[0])
+
+
 def test_realisation_equals_simulate(setup):
     plant, des, kw = setup
     mc = monte_carlo(plant, des, realisations=5, seed=4, threads=2, trajectories=True, **kw)

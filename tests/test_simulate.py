@@ -365,6 +365,13 @@ def test_out_reuses_buffers_and_equals_a_fresh_run(setup):
         simulate(plant, design, r[:11], out=first)
     with pytest.raises(mt_errors.InputError, match="record_signals"):
         simulate(plant, design, r, out=first, record_signals=True)
+    # A result whose arrays were replaced cannot be written into.
+    first.e = first.e[:, ::-1]
+    with pytest.raises(mt_errors.InputError, match="out.e must be the result's own"):
+        simulate(plant, design, r, out=first)
+    first.e = np.zeros(first.yr.shape, dtype=np.float32)
+    with pytest.raises(mt_errors.InputError, match="out.e"):
+        simulate(plant, design, r, out=first)
 
 
 def test_pooled_result_buffers_are_never_shared(setup):

@@ -166,8 +166,29 @@ def test_local_workers_limit_blas_threads_and_restore_them():
             assert list(table["blas"]) == [expected] * 4, (executor, option)
     assert blas_point(0)["blas"] == before
     assert threadpoolctl.threadpool_info()  # still loaded and usable
+    none = run_study(blas_point, space, workers=2, blas_threads="none", progress=False)
+    assert list(none["blas"]) == [before] * 4
     with pytest.raises(mt.InputError, match="blas_threads"):
         run_study(blas_point, space, workers=2, blas_threads=0, progress=False)
+
+
+def test_blas_limit_without_threadpoolctl(monkeypatch):
+    """"auto" without threadpoolctl warns and runs; an explicit count fails loudly."""
+    import builtins
+    real_import = builtins.__import__
+
+    def no_threadpoolctl(name, *args, **kwargs):
+        if name == "threadpoolctl":
+            raise ImportError("No module named 'threadpoolctl' (test)")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_threadpoolctl)
+    space = Grid(i=[0, 1])
+    with pytest.warns(RuntimeWarning, match="threadpoolctl is not installed"):
+        table = run_study(lambda i: {"v": i}, space, workers=2, progress=False)
+    assert list(table["v"]) == [0, 1]
+    with pytest.raises(ImportError, match="blas_threads needs threadpoolctl"):
+        run_study(lambda i: {"v": i}, space, workers=2, blas_threads=1, progress=False)
 
 
 def test_infeasible_points_are_recorded_and_not_rerun(tmp_path):

@@ -45,25 +45,47 @@ __attribute__((always_inline)) inline void kernel(const double* a, long n, const
   }
 }
 
-// x86-64-v3 is AVX2 with FMA (AVX2 alone has no FMA and leaves a multiply and a dependent
-// add per column).
-// (The arch= form needs GCC 11; Clang and older GCC get the baseline build only.)
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__clang__) && __GNUC__ >= 11
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-void panel_gemv(const double* a, int blocks, long n, const double* x, double* y, int last) {
-  // Two partial sums while both sets of accumulators fit in the 16 vector registers.
-  switch (blocks) {
-    case 1: kernel<1, 2>(a, n, x, y, last); return;
-    case 2: kernel<2, 2>(a, n, x, y, last); return;
-    case 3: kernel<3, 2>(a, n, x, y, last); return;
-    case 4: kernel<4, 2>(a, n, x, y, last); return;
-    case 5: kernel<5, 2>(a, n, x, y, last); return;
-    case 6: kernel<6, 2>(a, n, x, y, last); return;
-    case 7: kernel<7, 1>(a, n, x, y, last); return;
-    default: kernel<8, 1>(a, n, x, y, last); return;
+// The dispatch over panel heights, for one instruction set. Two partial sums while both
+// sets of accumulators fit in the 16 AVX registers (the baseline build, where a v4 is two
+// SSE registers, spills some of them: it is the fallback, not the tuned path).
+#define MT_PANEL_SWITCH                                 \
+  switch (blocks) {                                     \
+    case 1: kernel<1, 2>(a, n, x, y, last); return;     \
+    case 2: kernel<2, 2>(a, n, x, y, last); return;     \
+    case 3: kernel<3, 2>(a, n, x, y, last); return;     \
+    case 4: kernel<4, 2>(a, n, x, y, last); return;     \
+    case 5: kernel<5, 2>(a, n, x, y, last); return;     \
+    case 6: kernel<6, 2>(a, n, x, y, last); return;     \
+    case 7: kernel<7, 1>(a, n, x, y, last); return;     \
+    default: kernel<8, 1>(a, n, x, y, last); return;    \
   }
+
+using PanelFn = void (*)(const double*, int, long, const double*, double*, int);
+
+void panel_gemv_baseline(const double* a, int blocks, long n, const double* x, double* y,
+                         int last) {
+  MT_PANEL_SWITCH
 }
+
+#if defined(__x86_64__)
+// AVX2 with FMA (AVX2 alone has no FMA and leaves a multiply and a dependent add per
+// column), chosen at run time so that the binary stays portable (GCC >= 6, Clang).
+__attribute__((target("avx2,fma"))) void panel_gemv_avx2(const double* a, int blocks, long n,
+                                                         const double* x, double* y, int last) {
+  MT_PANEL_SWITCH
+}
+
+PanelFn choose_panel_gemv() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? panel_gemv_avx2
+                                                                         : panel_gemv_baseline;
+}
+#else
+PanelFn choose_panel_gemv() { return panel_gemv_baseline; }
+#endif
+#undef MT_PANEL_SWITCH
+
+const PanelFn panel_gemv = choose_panel_gemv();  // once, at load time
 #define MT_HAVE_PANEL_KERNEL 1
 #endif
 

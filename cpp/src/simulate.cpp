@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
-#if defined(__x86_64__) || defined(_M_X64)
+#if defined(__x86_64__)
 #include <emmintrin.h>
 #endif
 
@@ -72,7 +72,7 @@ void copy_row(const double* src, long n, double* dst) {
 // of a 200 000-step run). Short runs keep ordinary stores, so that their results stay in
 // the cache for whoever reads them next.
 void record_row(const double* src, long n, double* dst, bool stream) {
-#if defined(__x86_64__) || defined(_M_X64)
+#if defined(__x86_64__)  // GCC/Clang name; other compilers take the ordinary stores
   if (stream) {
     for (long i = 0; i < n; ++i) {
       long long bits;
@@ -88,7 +88,7 @@ void record_row(const double* src, long n, double* dst, bool stream) {
 
 // Non-temporal stores are weakly ordered: fence them before the results are handed on.
 void fence_records() {
-#if defined(__x86_64__) || defined(_M_X64)
+#if defined(__x86_64__)
   _mm_sfence();
 #endif
 }

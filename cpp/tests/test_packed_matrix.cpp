@@ -34,10 +34,16 @@ int main() {
       CHECK(err <= 1e-13 * std::fmax(1.0, double(cols)));
       for (int i = 0; i < 4; ++i) CHECK(out[std::size_t(i)] == kCanary);
       for (long i = rows + 4; i < rows + 8; ++i) CHECK(out[std::size_t(i)] == kCanary);
-      // Deterministic: the same call gives the same bits.
+      // The same bits again, and from an aligned copy of the input into an output at
+      // another offset: nothing may depend on where the data lies.
       std::vector<double> again(std::size_t(rows + 8), kCanary);
       P.apply(in.data() + 1, again.data() + 4);
       for (long i = 0; i < rows; ++i) CHECK(again[std::size_t(i + 4)] == out[std::size_t(i + 4)]);
+      Vec aligned = x;  // Eigen's heap storage is 16-byte aligned
+      Vec shifted = Vec::Constant(rows + 1, kCanary);
+      P.apply(aligned.data(), shifted.data() + 1);
+      for (long i = 0; i < rows; ++i) CHECK(shifted(i + 1) == out[std::size_t(i + 4)]);
+      CHECK(shifted(0) == kCanary);
       ++shapes;
     }
   }

@@ -51,11 +51,12 @@ class MonteCarloResult:
         self.t = np.arange(N + 1) * (dt if dt else 1.0)
         self.x = self.xhat = self.dhat = self.u = self.yr = self.e = None
         if "x" in raw:
-            self.x = raw["x"].reshape(shape + (N + 1, -1))
-            z = raw["z"].reshape(shape + (N, -1))
+            # Explicit widths: with N = 0 the z and u blocks are empty and -1 is ambiguous.
+            self.x = raw["x"].reshape(shape + (N + 1, raw["x"].shape[1]))
+            z = raw["z"].reshape(shape + (N, raw["z"].shape[1]))
             self.xhat = z[..., :n]
             self.dhat = z[..., n:]
-            self.u = raw["u"].reshape(shape + (N, -1))
+            self.u = raw["u"].reshape(shape + (N, raw["u"].shape[1]))
             self.yr = raw["yr"].reshape(shape + (N + 1, nr))
             self.e = raw["e"].reshape(shape + (N + 1, nr))
 

@@ -234,6 +234,12 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
             raise InputError(f"out must be a SimulationResult, got {type(out).__name__}")
         if record_signals:
             raise InputError("out= cannot be combined with record_signals=True")
+        for name, arr in (("x", out.x), ("xhat/dhat", out._z), ("u", out.u), ("yr", out.yr),
+                          ("e", out.e)):
+            if not (isinstance(arr, np.ndarray) and arr.dtype == np.float64
+                    and arr.flags.c_contiguous and arr.flags.writeable):
+                raise InputError(f"out.{name} must be the result's own C-contiguous writable "
+                                 f"float64 array (it was replaced or is a view)")
         # The C++ core checks every buffer's shape against this run (out.yr, out.e: r's).
         _core.simulate_into(gains=gains, seed=_seed(seed), x=out.x, z=out._z, u=out.u,
                             yr=out.yr, e=out.e, **kwargs)

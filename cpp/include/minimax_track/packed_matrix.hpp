@@ -2,8 +2,8 @@
 // At the loop's sizes (tens of rows) Eigen's general GEMV spends most of its time on
 // remainder handling; storing the columns padded to a multiple of 4 rows, in panels of at
 // most 32 rows, lets a kernel keep a panel's whole result in registers. On x86-64 with
-// GCC/Clang the kernel is compiled twice (AVX2+FMA and baseline) and chosen at load time,
-// so the binary stays portable.
+// GCC or Clang the kernel is compiled twice (AVX2+FMA and baseline) and chosen at load
+// time from the CPU's features, so the binary stays portable.
 #pragma once
 
 #include <vector>
@@ -25,7 +25,7 @@ class PackedMatrix {
   void apply(const double* x, double* y) const;
 
  private:
-  static constexpr long kPanelBlocks = 8;  // 8 blocks of 4 rows: 8 of 16 vector registers
+  static constexpr long kPanelBlocks = 8;  // 8 blocks of 4 rows: 8 of the 16 AVX registers
   long rows_ = 0, cols_ = 0, blocks_ = 0;
   // Panels of kPanelBlocks blocks of rows (the last one smaller), one after the other, each
   // column-major with leading dimension 4 x its blocks.

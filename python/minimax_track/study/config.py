@@ -11,7 +11,7 @@ Format (every table but ``[study]`` optional; the space is fixed x grid x random
     flush_interval = 0.0          # seconds between result writes (0: every point)
     retry_errors = false          # on resume, also rerun points that failed
     retries = 2
-    blas_threads = "auto"         # numpy BLAS threads per local worker ("auto": cores / workers)
+    blas_threads = "auto"         # BLAS threads per local worker: "auto" (cores / workers), n, "none"
 
     [fixed]                       # passed unchanged to every point
     duration = 30.0

@@ -135,7 +135,7 @@ def _window(n):
 
 def _blas_threads(blas_threads, nworkers):
     """BLAS threads per worker, or None to leave the libraries alone."""
-    if blas_threads is None:
+    if blas_threads is None or blas_threads == "none":
         return None
     if blas_threads == "auto":
         # Each worker's numpy would otherwise start a BLAS thread per core: workers x cores
@@ -143,21 +143,34 @@ def _blas_threads(blas_threads, nworkers):
         # of 1.58x on 2 cores).
         return max(1, (os.cpu_count() or 1) // nworkers) if nworkers > 1 else None
     if isinstance(blas_threads, bool) or not isinstance(blas_threads, int) or blas_threads < 1:
-        raise InputError(f'blas_threads must be "auto", None or an integer >= 1, got {blas_threads!r}')
+        raise InputError(f'blas_threads must be "auto", "none", None or an integer >= 1, '
+                         f'got {blas_threads!r}')
     return blas_threads
 
 
-def _limit_blas(threads):
-    """Limit of the process's BLAS/OpenMP pools (threadpoolctl); a context manager."""
+def _limit_blas(threads, required=True):
+    """Limit of the process's BLAS/OpenMP pools (threadpoolctl); a context manager.
+
+    Without threadpoolctl: ImportError when the limit was asked for (``required``), else
+    a RuntimeWarning and no limit (the default "auto" must not stop a study)."""
     if threads is None:
         return contextlib.nullcontext()
-    from threadpoolctl import threadpool_limits
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError as exc:
+        if required:
+            raise ImportError("blas_threads needs threadpoolctl (pip install "
+                              "'minimax_track[study]'), or pass blas_threads=None") from exc
+        warnings.warn("threadpoolctl is not installed: local workers keep numpy's default "
+                      "BLAS threads (pip install 'minimax_track[study]')", RuntimeWarning,
+                      stacklevel=3)
+        return contextlib.nullcontext()
     return threadpool_limits(limits=threads)
 
 
-def _init_process_worker(threads):
+def _init_process_worker(threads, required):
     """ProcessPoolExecutor initializer: the limit holds for the worker's lifetime."""
-    _limit_blas(threads).__enter__()
+    _limit_blas(threads, required).__enter__()
 
 
 def _run_serial(fn, todo, sink):
@@ -315,11 +328,12 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
         Merge the Parquet parts into one when the study completes.
     desc : str
         Label of the progress bar.
-    blas_threads : "auto", int or None
+    blas_threads : "auto", int, "none" or None
         Threads of numpy's BLAS (and OpenMP) in each local worker, set with threadpoolctl
         for the study's duration: "auto" (default) gives ``cpu_count // workers`` when
-        there are several workers (no limit with one), None leaves them alone. Dask workers
-        are limited to 1 by Dask's own configuration.
+        there are several workers (no limit with one; a warning and no limit when
+        threadpoolctl is missing), None or "none" leaves them alone. Dask workers are
+        limited to 1 by Dask's own configuration.
 
     Returns
     -------
@@ -341,6 +355,7 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
     if not callable(fn):
         raise InputError(f"the point function must be callable, got {type(fn).__name__}")
     blas = _blas_threads(blas_threads, nworkers)
+    blas_required = blas_threads != "auto"
 
     store = None if out is None else ResultStore(out)
     rows = {}
@@ -379,12 +394,12 @@ def run_study(fn, space, *, out=None, workers=None, executor="threads", client=N
         elif executor == "serial" or nworkers == 1 and executor == "threads":
             _run_serial(fn, todo, sink)
         elif executor == "threads":
-            with _limit_blas(blas):  # the pools are the process's: limit them here
+            with _limit_blas(blas, blas_required):  # the pools are the process's: limit here
                 _run_pool(lambda: cf.ThreadPoolExecutor(nworkers, thread_name_prefix="mt-study"),
                           nworkers, fn, todo, sink, int(retries))
         else:
             _run_pool(lambda: cf.ProcessPoolExecutor(nworkers, initializer=_init_process_worker,
-                                                     initargs=(blas,)),
+                                                     initargs=(blas, blas_required)),
                       nworkers, fn, todo, sink, int(retries))
         finished = True
     finally:
