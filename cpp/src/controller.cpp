@@ -84,7 +84,6 @@ void Controller::reset() {
   s2_.setZero();
 }
 
-
 void Controller::reset(const Vec& zp) {
   if (zp.size() != g_.na())
     throw Error(ErrorCode::kShape, "controller state must have n + nd = " + std::to_string(g_.na()) +

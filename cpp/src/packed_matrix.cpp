@@ -14,8 +14,8 @@ typedef double v4 __attribute__((vector_size(32), aligned(8), may_alias));
 // 4B; the last block has `last` = 1..4 real rows, and only those are stored), with S
 // independent partial sums (columns j = s mod S go to sum s): the loop is latency-bound
 // otherwise, each column one dependent add. always_inline is needed: out of line GCC
-// builds the template for baseline x86-64, outside the AVX2 clone below, and the vectors
-// spill to the stack.
+// builds the template for baseline x86-64, not for the AVX2 function below, and the
+// vectors spill to the stack.
 template <int B, int S>
 __attribute__((always_inline)) inline void kernel(const double* a, long n, const double* x,
                                                   double* y, int last) {
@@ -85,7 +85,12 @@ PanelFn choose_panel_gemv() { return panel_gemv_baseline; }
 #endif
 #undef MT_PANEL_SWITCH
 
-const PanelFn panel_gemv = choose_panel_gemv();  // once, at load time
+// Chosen on first use (a function-local static: safe whatever the order in which
+// translation units are initialised).
+void panel_gemv(const double* a, int blocks, long n, const double* x, double* y, int last) {
+  static const PanelFn chosen = choose_panel_gemv();
+  chosen(a, blocks, n, x, y, last);
+}
 #define MT_HAVE_PANEL_KERNEL 1
 #endif
 

@@ -190,14 +190,14 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
 
   // Linear: x_k, dw_k, v_k live in q = [ut; x; dw; v], two of them alternating so that
   // [B A G] q_k can write x_{k+1} straight into q_{k+1}. Otherwise in x_, dw_, vk_.
-  double* q = Linear ? q_[0].data() : nullptr;
-  double* x = Linear ? q + m : x_.data();
+  double *q = nullptr, *x = x_.data(), *dw = dw_.data(), *v = vk_.data();
   auto place = [&](long k) {  // the buffers of step k (linear)
     q = q_[k & 1].data();
     x = q + m;
+    dw = x + n;
+    v = dw + nd;
   };
-  double* dw = Linear ? q + m + n : dw_.data();
-  double* v = Linear ? q + m + n + nd : vk_.data();
+  if constexpr (Linear) place(0);
   // The tracking output of x_k, written where it is recorded when it is.
   auto track = [&](long k) -> const double* {
     double* yr = rec.yr ? rec.yr + k * r : yr_.data();
@@ -216,9 +216,8 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
     for (long i = 0; i < r; ++i) e[i] = yr[i] - rk[i];
     if (metrics) metrics->add(k, e);
   };
-  const double recorded = double(N) * double(rec.x ? n : 0) + double(N) * double(rec.z ? na : 0) +
-                          double(N) * double(rec.u ? m : 0);
-  const bool stream = 8.0 * recorded > kStreamBytes;
+  const long row_doubles = (rec.x ? n : 0) + (rec.z ? na : 0) + (rec.u ? m : 0);
+  const bool stream = 8.0 * double(N) * double(row_doubles) > kStreamBytes;
 
   if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
   else std::fill(x, x + n, 0.0);
@@ -227,10 +226,6 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
   const bool w_noise = in.w_noise.active(), v_noise = in.v_noise.active();
 
   for (long k = 0; k < N; ++k) {
-    if constexpr (Linear) {
-      dw = q + m + n;
-      v = dw + nd;
-    }
     // Disturbances of this step, in the plant's frame.
     if (in.d.empty()) dk_.setZero();
     else if (rotate) in.d_frame.rotate(x, in.d.row(k), dk_.data(), nd);
