@@ -51,6 +51,7 @@ static mt_bind::Register reg([](py::module_& m) {
       .def_readwrite("gamma_tol", &mt::DesignOptions::gamma_tol)
       .def_readwrite("gamma_max", &mt::DesignOptions::gamma_max)
       .def_readwrite("gamma_min", &mt::DesignOptions::gamma_min)
+      .def_readwrite("gamma_margin", &mt::DesignOptions::gamma_margin)
       .def_readwrite("filter_gain_tol", &mt::DesignOptions::filter_gain_tol)
       .def_readwrite("circle_tol", &mt::DesignOptions::circle_tol)
       .def_readwrite("tol", &mt::DesignOptions::tol)
@@ -72,7 +73,7 @@ static mt_bind::Register reg([](py::module_& m) {
 
   py::class_<mt::Design>(m, "Design")
 #define MT_RO(name) .def_readonly(#name, &mt::Design::name)
-      MT_RO(gamma) MT_RO(K1) MT_RO(phi) MT_RO(L) MT_RO(Lp) MT_RO(Pf) MT_RO(filter_limiting)
+      MT_RO(gamma) MT_RO(smallest_gamma) MT_RO(K1) MT_RO(phi) MT_RO(L) MT_RO(Lp) MT_RO(Pf) MT_RO(filter_limiting)
       MT_RO(marginal_modes) MT_RO(Bplus) MT_RO(M3) MT_RO(F) MT_RO(Fplus) MT_RO(Bd) MT_RO(Q)
       MT_RO(Hr) MT_RO(M) MT_RO(P) MT_RO(M2) MT_RO(T) MT_RO(S1) MT_RO(S2) MT_RO(Kx2) MT_RO(KS1)
       MT_RO(KS2) MT_RO(Kx) MT_RO(Kr) MT_RO(Kd) MT_RO(gamma_log) MT_RO(report)

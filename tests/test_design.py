@@ -250,3 +250,57 @@ def test_step1_by_pole_placement():
     assert D.report["steady_state_reference_gain"]["ok"]
     with pytest.raises(mt.InputError, match="at most one of poles= and K1="):
         mt.design(plant, w, poles=poles, K1=D.K1)
+
+
+def _double_integrator():
+    """The README's example: a sampled double integrator whose gamma search ends where the
+    MDARE stops having a stabilising solution (not at the Hessian)."""
+    dt = 0.1
+    A = np.array([[1, dt], [0, 1]])
+    B = np.array([[dt ** 2 / 2], [dt]])
+    plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2), dt=dt)
+    weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    return plant, weights
+
+
+def test_edge_of_feasibility_is_warned_and_gamma_margin_cures_it():
+    """At the smallest gamma the game loop has an eigenvalue near 1, so I - T is nearly
+    singular and KS2 ~ T (I - T)^-2 explodes: a ramp is then tracked with an error of
+    thousands. The design warns, names gamma_margin, and a 5 % margin gives a usable law."""
+    from minimax_track.signals import ramp
+    plant, weights = _double_integrator()
+    with pytest.warns(RuntimeWarning, match="edge of feasibility.*gamma_margin=1.05"):
+        edge = mt.design(plant, weights)
+    ff = edge.report["feedforward_margin"]
+    assert not ff["ok"] and ff["value"] < 1e-3
+    assert edge.smallest_gamma == edge.gamma
+    N = 600
+    r = ramp([0.05], N + 1, dt=plant.dt)
+    assert np.abs(mt.simulate(plant, edge, r).e[-1]).max() > 100  # the symptom, measured
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no warning with the margin
+        good = mt.design(plant, weights, gamma_margin=1.05)
+    assert good.smallest_gamma == pytest.approx(edge.smallest_gamma, rel=1e-12)
+    assert good.gamma == pytest.approx(1.05 * good.smallest_gamma, rel=1e-15)
+    assert good.report["feedforward_margin"]["ok"]
+    assert good.gamma_log[-1]["gamma"] == good.gamma and good.gamma_log[-1]["feasible"]
+    # The same law as asking for that gamma directly (same P, same gains).
+    direct = mt.design(plant, weights, gamma=good.gamma)
+    for name in ("P", "Kx", "KS2", "Kr", "Kd"):
+        np.testing.assert_allclose(getattr(good, name), getattr(direct, name), rtol=1e-12)
+    assert direct.smallest_gamma is None
+    # A ramp of slope 0.05 is now tracked with a bounded error of about 0.1 (Theorem 2).
+    e = mt.simulate(plant, good, r).e[:, 0]
+    assert abs(e[-1]) < 0.2 and np.ptp(e[-100:]) < 1e-6
+
+
+@pytest.mark.parametrize("bad, match", [(0.9, "gamma_margin must be finite and >= 1"),
+                                        (np.inf, "gamma_margin must be finite"),
+                                        (np.nan, "gamma_margin must be finite")])
+def test_gamma_margin_is_checked(bad, match):
+    plant, weights = _double_integrator()
+    with pytest.raises(mt.InputError, match=match):
+        mt.design(plant, weights, gamma_margin=bad)
+    with pytest.raises(mt.InputError, match="gamma_margin applies to the gamma search"):
+        mt.design(plant, weights, gamma=5.0, gamma_margin=1.1)

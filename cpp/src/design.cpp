@@ -204,6 +204,13 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
     throw Error(ErrorCode::kInvalidOption, "gamma_tol must be in (0, 1), got " + fmt(opt.gamma_tol));
   if (!(opt.gamma >= 0.0) || !std::isfinite(opt.gamma))
     throw Error(ErrorCode::kInvalidOption, "gamma must be positive and finite, got " + fmt(opt.gamma));
+  if (!(opt.gamma_margin >= 1.0) || !std::isfinite(opt.gamma_margin))
+    throw Error(ErrorCode::kInvalidOption,
+                "gamma_margin must be finite and >= 1, got " + fmt(opt.gamma_margin));
+  if (opt.gamma > 0.0 && opt.gamma_margin != 1.0)
+    throw Error(ErrorCode::kInvalidOption,
+                "gamma_margin applies to the gamma search; with a given gamma = " +
+                    fmt(opt.gamma) + " it must be 1, got " + fmt(opt.gamma_margin));
   const long n = pl.n(), m = pl.m(), r = pl.r();
   Design D;
   for (long i = 0; i < n; ++i) D.augmented_names.push_back(pl.state_name(i));
@@ -266,11 +273,21 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
     GammaSearchResult gs = in_step("step 5 (gamma search)", [&] {
       return search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
     });
-    D.gamma = gs.gamma;
+    D.gamma = D.smallest_gamma = gs.gamma;
     D.P = gs.P;
     D.Kx2 = gs.Kx2;
     D.M = gs.M;
     D.gamma_log = gs.log;
+    if (opt.gamma_margin > 1.0) {
+      const double g = opt.gamma_margin * gs.gamma;
+      GammaTrial t = evaluate_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, g, opt, &D.P, &D.Kx2, &D.M);
+      D.gamma_log.push_back(t);
+      if (!t.feasible)  // feasibility was assumed monotone in gamma: say so when it is not
+        throw Error(ErrorCode::kInfeasible,
+                    "gamma_margin x smallest feasible gamma = " + fmt(g) + " is not feasible: "
+                    "condition '" + t.failed + "' failed (" + t.detail + ")");
+      D.gamma = g;
+    }
   }
   Mat IPM = In + D.P * D.M;
   double c_ipm = condition_estimate(IPM);
@@ -321,9 +338,18 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   double mres = dare_residual(D.phi, D.M, D.Q, D.P);
   add(D, "mdare_residual", mres, opt.dare.residual_tol, mres <= opt.dare.residual_tol,
       "relative residual of the MDARE P = Q + phi' P (I + M P)^-1 phi");
-  double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
+  const Eigen::VectorXcd game_eigs =
+      Eigen::EigenSolver<Mat>(IPM.transpose().partialPivLu().solve(D.phi), false).eigenvalues();
+  const double rho_game = game_eigs.cwiseAbs().maxCoeff();
   add(D, "game_radius", rho_game, 1.0, rho_game < 1.0,
       "spectral radius of the game loop (I + M P)^-1 phi");
+  // T' is the game loop, so I - T is near singular when an eigenvalue is near 1, and the
+  // ramp feedforward S2 = -T (I - T)^-2 Q Hr (E9) grows like the inverse square of the
+  // distance (a distance of 1e-3 amplifies by ~1e6). Reported and warned about, not raised:
+  // the design is correct, only close to the edge of feasibility.
+  const double ff_margin = (game_eigs.array() - 1.0).abs().minCoeff();
+  add(D, "feedforward_margin", ff_margin, 1e-3, ff_margin >= 1e-3,
+      "min |1 - lambda| over the game loop's eigenvalues (I - T singular at 0; KS2 ~ T (I - T)^-2)");
   double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);
   add(D, "phi2_radius", rho2, 1.0, rho2 < 1.0, "spectral radius of phi2 = phi - B Kx2");
   Mat Hd = D.gamma * D.gamma * w.Rd - D.Bd.transpose() * D.P * D.Bd;
@@ -352,8 +378,8 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   for (const auto& c : D.report) {
     if (c.ok) continue;
     if (c.name == "filter_marginal_modes" || c.name == "estimator_radius" ||
-        c.name == "estimator_radius_designed")
-      continue;  // reported, the user chose the estimator (E8, E11)
+        c.name == "estimator_radius_designed" || c.name == "feedforward_margin")
+      continue;  // reported (and warned about in Python): the user's choices (E8, E11, gamma)
     throw Error(ErrorCode::kNotVerified, "design failed verification: " + c.name + " = " +
                                              fmt(c.value) + " (limit " + fmt(c.limit) + "): " +
                                              c.description);

@@ -64,7 +64,10 @@ class Design:
     Attributes
     ----------
     gamma : float
-        Attenuation level used (the smallest feasible one found by the search).
+        Attenuation level used: the smallest feasible one found by the search, times
+        ``gamma_margin``, or the given one.
+    smallest_gamma : float or None
+        Smallest feasible gamma the search found (None when gamma was given).
     K1 : (m, n) ndarray
         Step-1 stabilising gain; ``phi = A - B K1`` (n, n).
     L : (n + nd, p) ndarray
@@ -96,6 +99,7 @@ class Design:
         self.plant = plant
         self.weights = weights
         self.gamma = float(core.gamma)
+        self.smallest_gamma = float(core.smallest_gamma) if core.smallest_gamma > 0 else None
         for name in _MATRICES:
             arr = np.array(getattr(core, name))
             arr.setflags(write=False)
@@ -147,8 +151,10 @@ class Design:
     def summary(self):
         """A few lines: gamma, the spectral radii and any failed check."""
         rows = [f"gamma = {self.gamma:.6g} ({len(self.gamma_log)} trials)"]
-        for key in ("phi_radius", "phi2_radius", "game_radius", "estimator_radius",
-                    "mdare_residual", "filter_marginal_modes"):
+        if self.smallest_gamma is not None and self.smallest_gamma != self.gamma:
+            rows[0] += f", {self.gamma / self.smallest_gamma:.4g} x the smallest {self.smallest_gamma:.6g}"
+        for key in ("phi_radius", "phi2_radius", "game_radius", "feedforward_margin",
+                    "estimator_radius", "mdare_residual", "filter_marginal_modes"):
             if key in self.report:
                 c = self.report[key]
                 rows.append(f"{key:<24} {c['value']:.6g}  {'ok' if c['ok'] else 'NOT OK'}")
@@ -163,7 +169,8 @@ _FEEDBACK = {"lqr": _core.FeedbackMethod.lqr, "poles": _core.FeedbackMethod.pole
 
 
 def design_options(*, Q1=None, R1=None, poles=None, K1=None, estimator="plant",
-                   marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8):
+                   marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8,
+                   gamma_margin=1.0):
     """The C++ options struct for :func:`design` (arguments as there)."""
     opt = _core.DesignOptions()
     chosen = [k for k, v in (("poles", poles), ("K1", K1)) if v is not None]
@@ -195,11 +202,12 @@ def design_options(*, Q1=None, R1=None, poles=None, K1=None, estimator="plant",
         opt.gamma = g
     opt.gamma_tol = float(gamma_tol)
     opt.gamma_max = float(gamma_max)
+    opt.gamma_margin = float(gamma_margin)
     return opt
 
 
 def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="plant",
-           marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8):
+           marginal="raise", gamma=None, gamma_tol=1e-6, gamma_max=1e8, gamma_margin=1.0):
     """Design the minimax tracking controller of the paper (six steps, ERRATA's method).
 
     Parameters
@@ -227,6 +235,12 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
         Relative tolerance of the bisection (default 1e-6).
     gamma_max : float
         Largest gamma tried before declaring the problem infeasible.
+    gamma_margin : float
+        Design at this multiple (>= 1) of the smallest feasible gamma found (default 1,
+        the paper's choice). Just above the smallest gamma the game loop may have an
+        eigenvalue near 1; the ramp feedforward ``KS2`` then grows like the inverse square
+        of its distance from 1 (``report["feedforward_margin"]``, warned about below
+        1e-3), and a margin such as 1.05 gives a usable controller.
 
     Returns
     -------
@@ -247,7 +261,8 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
     if not isinstance(weights, Weights):
         raise InputError(f"weights must be a minimax_track.Weights, got {type(weights).__name__}")
     opt = design_options(Q1=Q1, R1=R1, poles=poles, K1=K1, estimator=estimator,
-                         marginal=marginal, gamma=gamma, gamma_tol=gamma_tol, gamma_max=gamma_max)
+                         marginal=marginal, gamma=gamma, gamma_tol=gamma_tol, gamma_max=gamma_max,
+                         gamma_margin=gamma_margin)
     core = _core.design(plant._core, weights._to_core(), opt)
     result = Design(core, plant, weights)
     est = result.report["estimator_radius"]
@@ -255,4 +270,11 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
         warnings.warn(f"the real estimation error is unstable: spectral radius "
                       f"{est['value']:.6g} of [[A, G], [0, I]] (I - L [C H]) (estimator="
                       f"{estimator!r}; see ERRATA E8)", RuntimeWarning, stacklevel=2)
+    ff = result.report["feedforward_margin"]
+    if not ff["ok"]:
+        ks2 = float(np.abs(result.KS2).max()) if result.KS2.size else 0.0
+        warnings.warn(f"gamma = {result.gamma:.6g} is at the edge of feasibility: the game loop "
+                      f"has an eigenvalue {ff['value']:.3g} from 1 (limit {ff['limit']:g}), so the "
+                      f"ramp feedforward KS2 ~ T (I - T)^-2 reaches {ks2:.3g}; design with "
+                      f"gamma_margin=1.05 (or a larger gamma)", RuntimeWarning, stacklevel=2)
     return result

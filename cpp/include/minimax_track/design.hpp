@@ -43,6 +43,10 @@ struct DesignOptions {
   double gamma_tol = 1e-6;    ///< relative bisection tolerance
   double gamma_max = 1e8;     ///< search range
   double gamma_min = 1e-8;
+  /// >= 1: the search's smallest feasible gamma times this is used (1: the paper's choice).
+  /// Just above the smallest gamma the game loop can have an eigenvalue near 1 and the
+  /// ramp feedforward KS2 ~ T (I - T)^-2 blows up (report check "feedforward_margin").
+  double gamma_margin = 1.0;
   double filter_gain_tol = 1e-10;  ///< limiting filter gain (marginal = allow)
   double circle_tol = 1e-6;        ///< |lambda| within this of 1 counts as on the unit circle
   Tolerances tol;
@@ -68,7 +72,8 @@ struct Check {
 };
 
 struct Design {
-  double gamma = 0.0;
+  double gamma = 0.0;           ///< the gamma designed at
+  double smallest_gamma = 0.0;  ///< smallest feasible gamma the search found (0: gamma given)
   // Step 1
   Mat K1, phi;
   // Step 2: filter gain on z = [x; d], current-estimate form z = zp + L (y - [C H] zp)

@@ -17,8 +17,8 @@ import numpy as np
 from ..errors import InputError
 
 #: Checks of ``Design.report`` reported by :func:`design_row` (when present).
-KEY_CHECKS = ("phi_radius", "phi2_radius", "game_radius", "estimator_radius",
-              "mdare_residual", "filter_marginal_modes")
+KEY_CHECKS = ("phi_radius", "phi2_radius", "game_radius", "feedforward_margin",
+              "estimator_radius", "mdare_residual", "filter_marginal_modes")
 
 #: Columns the runner adds to every row (besides the parameters and the point's values).
 META_COLUMNS = ("point_id", "status", "error_type", "error_message", "error_code",
