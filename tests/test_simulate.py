@@ -138,6 +138,24 @@ def test_ramp_error_constant_stand_in(setup):
     np.testing.assert_allclose(tail, np.broadcast_to(tail[-1], tail.shape), atol=1e-9)
 
 
+def test_design_gains_are_shared_per_plant_but_never_handed_out():
+    """simulate reuses a Design's C++ gains for its plant, rebuilds them for another plant
+    (its A, G, C, H enter the estimator), and gains_for always returns a fresh object."""
+    import types
+    plant = random_plant(seed=4, dt=0.01)
+    des = real_design(plant)
+    other = random_plant(seed=5, dt=0.01)  # same sizes, other matrices
+    r = np.ones((41, plant.r))
+    plain = types.SimpleNamespace(**{k: getattr(des, k) for k in ("Kx", "KS2", "Kr", "Kd", "L")})
+    for p in (plant, other, plant):
+        np.testing.assert_array_equal(simulate(p, des, r).x, simulate(p, plain, r).x)
+    assert np.abs(simulate(other, des, r).x - simulate(plant, des, r).x).max() > 1e-6
+    g1, g2 = gains_for(plant, des), gains_for(plant, des)
+    assert g1 is not g2
+    g1.Kx = np.zeros_like(des.Kx)  # changing a handed-out object changes nothing shared
+    np.testing.assert_array_equal(simulate(plant, des, r).x, simulate(plant, plain, r).x)
+
+
 def test_controller_object_reproduces_simulation(setup):
     plant, des = setup
     N = 50

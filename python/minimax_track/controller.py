@@ -61,6 +61,19 @@ def gains_for(plant, design):
     return _core.make_controller_gains(_core_plant(plant), *mats)
 
 
+def _shared_gains(plant, design):
+    """gains_for, built once per (Design, plant) for the simulator's repeated calls: a
+    Design's arrays and a Plant's are read-only, and the C++ core only reads the gains, so
+    the object is never handed to users (who could change it)."""
+    cache = getattr(design, "_gains_cache", None)
+    if cache is None:
+        return gains_for(plant, design)
+    core_plant = _core_plant(plant)
+    if cache[0] is not core_plant:
+        design._gains_cache = cache = (core_plant, gains_for(plant, design))
+    return cache[1]
+
+
 class Controller:
     """Runtime controller for one design (state: the prior estimate ``zp`` of ``[x; d]``).
 

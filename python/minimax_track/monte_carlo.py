@@ -12,7 +12,7 @@ import os
 import numpy as np
 
 from . import _core
-from .controller import gains_for
+from .controller import _shared_gains
 from .errors import InputError
 from .metrics import Metrics, resolve_window
 from .signals import _seed, realisation_seed
@@ -104,7 +104,7 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     designs = list(design) if many else [design]
     if not designs:
         raise InputError("design list is empty")
-    gains = [gains_for(plant, g) for g in designs]
+    gains = [_shared_gains(plant, g) for g in designs]
     kwargs, r_arr = _prepare(plant, gains[0], r, d, w, v, x0, xhat0, model, N, d_frame)
     R = _count(realisations, "realisations", 1)
     nthreads = _count((os.cpu_count() or 1) if threads is None else threads, "threads", 1)

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_series, as_vector
-from .controller import _core_plant, gains_for
+from .controller import _core_plant, _shared_gains
 from .errors import InputError
 from .metrics import tracking_metrics
 from .signals import EarthFrame, _Noise, _no_frame, _no_noise, _seed
@@ -227,7 +227,7 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
     InputError
         On wrong shapes, NaN/Inf, negative N, bad indices.
     """
-    gains = gains_for(plant, design)
+    gains = _shared_gains(plant, design)
     kwargs, r_arr = _prepare(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame)
     if out is not None:
         if not isinstance(out, SimulationResult):
