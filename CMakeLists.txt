@@ -27,6 +27,7 @@ message(STATUS "minimax_track: Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
 # The C++ core: a static library usable from C++ without Python.
 file(GLOB MT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
 add_library(minimax_track_core STATIC ${MT_CORE_SOURCES})
+add_library(minimax_track::core ALIAS minimax_track_core)  # for add_subdirectory users
 target_include_directories(minimax_track_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>)
 target_link_libraries(minimax_track_core PUBLIC Eigen3::Eigen)
@@ -53,5 +54,13 @@ if(MT_BUILD_TESTS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE minimax_track_core)
     add_test(NAME ${name} COMMAND ${name})
+  endforeach()
+  # The C++ examples build and run with the tests, so that they stay true.
+  file(GLOB MT_CPP_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/cpp/*.cpp)
+  foreach(src ${MT_CPP_EXAMPLES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(example_${name} ${src})
+    target_link_libraries(example_${name} PRIVATE minimax_track_core)
+    add_test(NAME example_${name} COMMAND example_${name})
   endforeach()
 endif()

@@ -28,3 +28,4 @@ def test_cpp_unit_tests(tmp_path):
     test = subprocess.run(["ctest", "--output-on-failure"], cwd=build, capture_output=True, text=True)
     assert test.returncode == 0, test.stdout[-4000:] + test.stderr[-4000:]
     assert "tests passed" in test.stdout
+    assert "example_design_and_simulate" in test.stdout  # the C++ example ran too

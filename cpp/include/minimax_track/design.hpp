@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "minimax_track/dare.hpp"
+#include "minimax_track/error.hpp"  // what design() throws
 #include "minimax_track/kalman.hpp"
 #include "minimax_track/plant.hpp"
 #include "minimax_track/validate.hpp"

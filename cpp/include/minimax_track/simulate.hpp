@@ -13,6 +13,7 @@
 
 #include "minimax_track/controller.hpp"
 #include "minimax_track/earth_frame.hpp"
+#include "minimax_track/error.hpp"  // what simulate() throws
 #include "minimax_track/linalg.hpp"
 #include "minimax_track/metrics.hpp"
 #include "minimax_track/noise.hpp"
