@@ -252,14 +252,18 @@ def test_step1_by_pole_placement():
         mt.design(plant, w, poles=poles, K1=D.K1)
 
 
-def _double_integrator():
+def _double_integrator(dt=0.1, slow_mode=False):
     """The README's example: a sampled double integrator whose gamma search ends where the
-    MDARE stops having a stabilising solution (not at the Hessian)."""
-    dt = 0.1
+    MDARE stops having a stabilising solution (not at the Hessian). ``slow_mode`` adds a
+    third state x3+ = 0.9999 x3 that nothing drives and nothing tracks."""
     A = np.array([[1, dt], [0, 1]])
     B = np.array([[dt ** 2 / 2], [dt]])
-    plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2), dt=dt)
-    weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    Cr = [[1, 0]]
+    if slow_mode:
+        A, B, Cr = sla.block_diag(A, [[0.9999]]), np.vstack([B, [[0]]]), [[1, 0, 0]]
+    n = A.shape[0]
+    plant = mt.Plant(A, B, G=B, Cr=Cr, C=np.eye(n), H=np.zeros((n, 1)), V=np.eye(n), dt=dt)
+    weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(n))
     return plant, weights
 
 
@@ -269,10 +273,11 @@ def test_edge_of_feasibility_is_warned_and_gamma_margin_cures_it():
     thousands. The design warns, names gamma_margin, and a 5 % margin gives a usable law."""
     from minimax_track.signals import ramp
     plant, weights = _double_integrator()
-    with pytest.warns(RuntimeWarning, match="edge of feasibility.*gamma_margin=1.05"):
+    with pytest.warns(RuntimeWarning, match="smallest feasible gamma.*edge of feasibility.*"
+                                             "gamma_margin=1.05"):
         edge = mt.design(plant, weights)
-    ff = edge.report["feedforward_margin"]
-    assert not ff["ok"] and ff["value"] < 1e-3
+    amp = edge.report["feedforward_amplification"]
+    assert not amp["ok"] and amp["value"] > 1e4
     assert edge.smallest_gamma == edge.gamma
     N = 600
     r = ramp([0.05], N + 1, dt=plant.dt)
@@ -283,7 +288,7 @@ def test_edge_of_feasibility_is_warned_and_gamma_margin_cures_it():
         good = mt.design(plant, weights, gamma_margin=1.05)
     assert good.smallest_gamma == pytest.approx(edge.smallest_gamma, rel=1e-12)
     assert good.gamma == pytest.approx(1.05 * good.smallest_gamma, rel=1e-15)
-    assert good.report["feedforward_margin"]["ok"]
+    assert good.report["feedforward_amplification"]["value"] < 20
     assert good.gamma_log[-1]["gamma"] == good.gamma and good.gamma_log[-1]["feasible"]
     # The same law as asking for that gamma directly (same P, same gains).
     direct = mt.design(plant, weights, gamma=good.gamma)
@@ -293,6 +298,25 @@ def test_edge_of_feasibility_is_warned_and_gamma_margin_cures_it():
     # A ramp of slope 0.05 is now tracked with a bounded error of about 0.1 (Theorem 2).
     e = mt.simulate(plant, good, r).e[:, 0]
     assert abs(e[-1]) < 0.2 and np.ptp(e[-100:]) < 1e-6
+
+
+def test_feedforward_amplification_is_not_fooled():
+    """The check compares KS2 with the LQ tracker's (gamma = inf), not an eigenvalue with 1:
+    a coarse bisection (gamma_tol 1e-3: ramp error about 7) is still flagged, while fast
+    sampling (every eigenvalue near 1) and a slow mode that gamma does not move are not."""
+    plant, weights = _double_integrator()
+    with pytest.warns(RuntimeWarning, match="edge of feasibility"):
+        coarse = mt.design(plant, weights, gamma_tol=1e-3)
+    assert coarse.report["feedforward_amplification"]["value"] > 100
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fast = mt.design(*_double_integrator(dt=5e-4), gamma_margin=3.0)
+        slow = mt.design(*_double_integrator(slow_mode=True), gamma_margin=1.05)
+    assert fast.report["feedforward_amplification"]["value"] < 10
+    assert slow.report["feedforward_amplification"]["value"] < 20
+    # The slow mode changes nothing that is tracked: the same law on the first two states.
+    base = mt.design(plant, weights, gamma_margin=1.05)
+    np.testing.assert_allclose(slow.KS2, base.KS2, rtol=1e-6)
 
 
 @pytest.mark.parametrize("bad, match", [(0.9, "gamma_margin must be finite and >= 1"),

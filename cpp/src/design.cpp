@@ -194,6 +194,23 @@ auto in_step(const char* step, F&& f) -> decltype(f()) {
   }
 }
 
+// KS2 of the LQ tracker (gamma = inf, M = B Ru^-1 B') by E9's closed form
+// S2 = -T (I - T)^-2 Q Hr: the yardstick of the feedforward_amplification check.
+Mat lq_ramp_feedforward(const Design& D, const Mat& B, const Weights& w, const DareOptions& dopt) {
+  const long n = D.phi.rows();
+  const Mat M = minimax_M(B, D.Bd, w.Ru, w.Rd, INFINITY);
+  const Mat P = solve_dare_sda(D.phi, M, D.Q, dopt).X;
+  const Mat M2 = (Mat::Identity(n, n) + P * M).partialPivLu().solve(Mat::Identity(n, n));
+  const Mat T = D.phi.transpose() * M2;
+  Eigen::PartialPivLU<Mat> imt(Mat::Identity(n, n) - T);
+  const Mat S2 = -(T * imt.solve(imt.solve(D.Q * D.Hr)));
+  return w.Ru.llt().solve(B.transpose() * M2 * S2);
+}
+
+// Above this, the ramp feedforward is called exploded (README example: 1e6 at the smallest
+// gamma, 7 at 1.05 x it; fast sampling or slow unaffected modes stay near 1).
+constexpr double kFeedforwardAmplification = 100.0;
+
 }  // namespace
 
 Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
@@ -284,7 +301,8 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
       D.gamma_log.push_back(t);
       if (!t.feasible)  // feasibility was assumed monotone in gamma: say so when it is not
         throw Error(ErrorCode::kInfeasible,
-                    "gamma_margin x smallest feasible gamma = " + fmt(g) + " is not feasible: "
+                    "step 5 (gamma search): gamma_margin x smallest feasible gamma = " + fmt(g) +
+                    " is not feasible: "
                     "condition '" + t.failed + "' failed (" + t.detail + ")");
       D.gamma = g;
     }
@@ -326,6 +344,19 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   Mat BtM2 = pl.B.transpose() * D.M2;
   D.KS1 = Ru.solve(BtM2 * D.S1);
   D.KS2 = Ru.solve(BtM2 * D.S2);
+  // T' is the game loop: near the smallest gamma it can have an eigenvalue near 1, and then
+  // KS2 ~ T (I - T)^-2 (E9) explodes (like 1 / (gamma - gamma_min)). Measured against the
+  // LQ tracker's KS2 (gamma = inf), so that neither fast sampling nor a slow mode that
+  // gamma does not move raises a false alarm. Reported (warned about in Python), not raised.
+  {
+    const Mat KS2_lq = in_step("step 5 (LQ reference of the ramp feedforward)",
+                               [&] { return lq_ramp_feedforward(D, pl.B, w, opt.dare); });
+    const double ref = KS2_lq.norm(), now = D.KS2.norm();
+    const double amp = ref > 0.0 ? now / ref : (now > 0.0 ? INFINITY : 1.0);
+    add(D, "feedforward_amplification", amp, kFeedforwardAmplification,
+        amp <= kFeedforwardAmplification,
+        "||KS2|| / ||KS2 at gamma = inf|| (the LQ tracker's ramp feedforward)");
+  }
 
   // Step 6: the final law (17).
   D.Kx = D.K1 + D.Kx2;
@@ -338,18 +369,9 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   double mres = dare_residual(D.phi, D.M, D.Q, D.P);
   add(D, "mdare_residual", mres, opt.dare.residual_tol, mres <= opt.dare.residual_tol,
       "relative residual of the MDARE P = Q + phi' P (I + M P)^-1 phi");
-  const Eigen::VectorXcd game_eigs =
-      Eigen::EigenSolver<Mat>(IPM.transpose().partialPivLu().solve(D.phi), false).eigenvalues();
-  const double rho_game = game_eigs.cwiseAbs().maxCoeff();
+  double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
   add(D, "game_radius", rho_game, 1.0, rho_game < 1.0,
       "spectral radius of the game loop (I + M P)^-1 phi");
-  // T' is the game loop, so I - T is near singular when an eigenvalue is near 1, and the
-  // ramp feedforward S2 = -T (I - T)^-2 Q Hr (E9) grows like the inverse square of the
-  // distance (a distance of 1e-3 amplifies by ~1e6). Reported and warned about, not raised:
-  // the design is correct, only close to the edge of feasibility.
-  const double ff_margin = (game_eigs.array() - 1.0).abs().minCoeff();
-  add(D, "feedforward_margin", ff_margin, 1e-3, ff_margin >= 1e-3,
-      "min |1 - lambda| over the game loop's eigenvalues (I - T singular at 0; KS2 ~ T (I - T)^-2)");
   double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);
   add(D, "phi2_radius", rho2, 1.0, rho2 < 1.0, "spectral radius of phi2 = phi - B Kx2");
   Mat Hd = D.gamma * D.gamma * w.Rd - D.Bd.transpose() * D.P * D.Bd;
@@ -378,11 +400,15 @@ Design design(const Plant& pl, const Weights& w, const DesignOptions& opt) {
   for (const auto& c : D.report) {
     if (c.ok) continue;
     if (c.name == "filter_marginal_modes" || c.name == "estimator_radius" ||
-        c.name == "estimator_radius_designed" || c.name == "feedforward_margin")
+        c.name == "estimator_radius_designed" || c.name == "feedforward_amplification")
       continue;  // reported (and warned about in Python): the user's choices (E8, E11, gamma)
+    const Check& amp = D.check("feedforward_amplification");
+    const std::string hint =
+        amp.ok ? "" : "; KS2 is " + fmt(amp.value) + " times its gamma = inf value: gamma is at the "
+                      "edge of feasibility, a larger gamma (gamma_margin) may help";
     throw Error(ErrorCode::kNotVerified, "design failed verification: " + c.name + " = " +
                                              fmt(c.value) + " (limit " + fmt(c.limit) + "): " +
-                                             c.description);
+                                             c.description + hint);
   }
   return D;
 }

@@ -67,17 +67,17 @@ int main() {
     // that vanish because M3 G = 0.
     CHECK(std::abs(D.Kd(0, 0) + 1.0) < 1e-9);
     // Its search ends where the MDARE loses its stabilising solution: the game loop has
-    // an eigenvalue near 1 there (reported), and a 5 % margin moves it away.
+    // an eigenvalue near 1 there and KS2 explodes (reported), and a 5 % margin cures it.
     CHECK(D.smallest_gamma == D.gamma);
-    CHECK(!D.check("feedforward_margin").ok);
+    CHECK(D.check("feedforward_amplification").value > 1e4);
     mt::DesignOptions opt;
     opt.gamma_margin = 1.05;
     mt::Design E = mt::design(p, w, opt);
     CHECK(std::abs(E.smallest_gamma - D.smallest_gamma) <= 1e-12 * D.smallest_gamma);
     CHECK(E.gamma == 1.05 * E.smallest_gamma);
-    CHECK(E.check("feedforward_margin").ok);
+    CHECK(E.check("feedforward_amplification").value < 20);
     CHECK(E.KS2.norm() < 1e-3 * D.KS2.norm());
-    for (double bad : {0.5, -1.0}) {
+    for (double bad : {0.5, -1.0, double(NAN), double(INFINITY)}) {
       opt.gamma_margin = bad;
       bool threw = false;
       try {

@@ -154,7 +154,7 @@ class Design:
         rows = [f"gamma = {self.gamma:.6g} ({len(self.gamma_log)} trials)"]
         if self.smallest_gamma is not None and self.smallest_gamma != self.gamma:
             rows[0] += f", {self.gamma / self.smallest_gamma:.4g} x the smallest {self.smallest_gamma:.6g}"
-        for key in ("phi_radius", "phi2_radius", "game_radius", "feedforward_margin",
+        for key in ("phi_radius", "phi2_radius", "game_radius", "feedforward_amplification",
                     "estimator_radius", "mdare_residual", "filter_marginal_modes"):
             if key in self.report:
                 c = self.report[key]
@@ -239,9 +239,10 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
     gamma_margin : float
         Design at this multiple (>= 1) of the smallest feasible gamma found (default 1,
         the paper's choice). Just above the smallest gamma the game loop may have an
-        eigenvalue near 1; the ramp feedforward ``KS2`` then grows like the inverse square
-        of its distance from 1 (``report["feedforward_margin"]``, warned about below
-        1e-3), and a margin such as 1.05 gives a usable controller.
+        eigenvalue near 1 and the ramp feedforward ``KS2 ~ T (I - T)^-2`` explodes, like
+        ``1 / (gamma - gamma_min)``: ``report["feedforward_amplification"]`` compares it
+        with the LQ tracker's (gamma = inf) and a warning names this option above 100; a
+        margin such as 1.05 then gives a usable controller.
 
     Returns
     -------
@@ -271,11 +272,16 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
         warnings.warn(f"the real estimation error is unstable: spectral radius "
                       f"{est['value']:.6g} of [[A, G], [0, I]] (I - L [C H]) (estimator="
                       f"{estimator!r}; see ERRATA E8)", RuntimeWarning, stacklevel=2)
-    ff = result.report["feedforward_margin"]
-    if not ff["ok"]:
-        ks2 = float(np.abs(result.KS2).max()) if result.KS2.size else 0.0
-        warnings.warn(f"gamma = {result.gamma:.6g} is at the edge of feasibility: the game loop "
-                      f"has an eigenvalue {ff['value']:.3g} from 1 (limit {ff['limit']:g}), so the "
-                      f"ramp feedforward KS2 ~ T (I - T)^-2 reaches {ks2:.3g}; design with "
-                      f"gamma_margin=1.05 (or a larger gamma)", RuntimeWarning, stacklevel=2)
+    amp = result.report["feedforward_amplification"]
+    if not amp["ok"]:
+        if result.smallest_gamma is None:
+            where, cure = "the given gamma", "a larger gamma"
+        elif result.gamma == result.smallest_gamma:
+            where, cure = "the smallest feasible gamma", "gamma_margin=1.05 (or a larger gamma)"
+        else:
+            where, cure = f"gamma_margin={result.gamma / result.smallest_gamma:.4g}", "a larger gamma_margin"
+        warnings.warn(f"gamma = {result.gamma:.6g} ({where}) is at the edge of feasibility: the "
+                      f"ramp feedforward KS2 is {amp['value']:.3g} times the LQ tracker's (gamma = "
+                      f"inf; limit {amp['limit']:g}), so ramps are tracked badly; design with "
+                      f"{cure}", RuntimeWarning, stacklevel=2)
     return result

@@ -46,7 +46,8 @@ struct DesignOptions {
   double gamma_min = 1e-8;
   /// >= 1: the search's smallest feasible gamma times this is used (1: the paper's choice).
   /// Just above the smallest gamma the game loop can have an eigenvalue near 1 and the
-  /// ramp feedforward KS2 ~ T (I - T)^-2 blows up (report check "feedforward_margin").
+  /// ramp feedforward KS2 ~ T (I - T)^-2 blows up (report check
+  /// "feedforward_amplification": KS2 against its gamma = inf value).
   double gamma_margin = 1.0;
   double filter_gain_tol = 1e-10;  ///< limiting filter gain (marginal = allow)
   double circle_tol = 1e-6;        ///< |lambda| within this of 1 counts as on the unit circle

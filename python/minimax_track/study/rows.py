@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import InputError
 
 #: Checks of ``Design.report`` reported by :func:`design_row` (when present).
-KEY_CHECKS = ("phi_radius", "phi2_radius", "game_radius", "feedforward_margin",
+KEY_CHECKS = ("phi_radius", "phi2_radius", "game_radius", "feedforward_amplification",
               "estimator_radius", "mdare_residual", "filter_marginal_modes")
 
 #: Columns the runner adds to every row (besides the parameters and the point's values).
