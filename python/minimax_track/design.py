@@ -153,7 +153,8 @@ class Design:
         """A few lines: gamma, the spectral radii and any failed check."""
         rows = [f"gamma = {self.gamma:.6g} ({len(self.gamma_log)} trials)"]
         if self.smallest_gamma is not None and self.smallest_gamma != self.gamma:
-            rows[0] += f", {self.gamma / self.smallest_gamma:.4g} x the smallest {self.smallest_gamma:.6g}"
+            ratio = self.gamma / self.smallest_gamma
+            rows[0] += f", {ratio:.4g} x the smallest {self.smallest_gamma:.6g}"
         for key in ("phi_radius", "phi2_radius", "game_radius", "feedforward_amplification",
                     "estimator_radius", "mdare_residual", "filter_marginal_modes"):
             if key in self.report:
@@ -279,7 +280,8 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
         elif result.gamma == result.smallest_gamma:
             where, cure = "the smallest feasible gamma", "gamma_margin=1.05 (or a larger gamma)"
         else:
-            where, cure = f"gamma_margin={result.gamma / result.smallest_gamma:.4g}", "a larger gamma_margin"
+            where = f"gamma_margin={result.gamma / result.smallest_gamma:.4g}"
+            cure = "a larger gamma_margin"
         warnings.warn(f"gamma = {result.gamma:.6g} ({where}) is at the edge of feasibility: the "
                       f"ramp feedforward KS2 is {amp['value']:.3g} times the LQ tracker's (gamma = "
                       f"inf; limit {amp['limit']:g}), so ramps are tracked badly; design with "
