@@ -159,7 +159,7 @@ class Design:
                     "estimator_radius", "mdare_residual", "filter_marginal_modes"):
             if key in self.report:
                 c = self.report[key]
-                rows.append(f"{key:<24} {c['value']:.6g}  {'ok' if c['ok'] else 'NOT OK'}")
+                rows.append(f"{key:<26} {c['value']:.6g}  {'ok' if c['ok'] else 'NOT OK'}")
         return "\n".join(rows)
 
     def __repr__(self):
