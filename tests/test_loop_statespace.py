@@ -60,3 +60,35 @@ def test_closed_loop_spectrum_separates():
                              np.linalg.eigvals(Aa @ (np.eye(plant.n + plant.nd) - des.L @ Ca))])
     got = np.linalg.eigvals(Acl)
     assert np.abs(np.sort_complex(got) - np.sort_complex(expect)).max() < 1e-8
+
+
+def test_loop_channels_match_simulate():
+    # Level/increment inputs and error outputs: the same signals as mt.simulate, to rounding
+    # (1e-11 of the signal scale: the recursion is the same loop summed in another order).
+    from minimax_track.loop_statespace import loop_channels
+    plant = small_plant()
+    des = real_design(plant)
+    A, B, C, D = loop_channels(plant, des, outputs=("e", "xe", "de", "u"))
+    N, rng = 200, np.random.default_rng(1)
+    r = np.cumsum(rng.standard_normal((N + 1, plant.r)), axis=0)
+    d, w = rng.standard_normal((N, plant.nd)), 0.1 * rng.standard_normal((N, plant.nd))
+    v = 0.1 * rng.standard_normal((N, plant.nv))
+    sim = simulate(plant, des, r=r, d=d, w=w, v=v, record_signals=True)
+    s, out = np.zeros(A.shape[0]), []
+    for k in range(N):
+        q = np.concatenate([r[k], r[k + 1] - r[k], d[k], w[k], v[k]])
+        out.append(C @ s + D @ q)
+        s = A @ s + B @ q
+    got = np.array(out)
+    want = np.hstack([sim.yr[:N] - r[:N], sim.xhat - sim.x[:N], sim.dhat - (d + w), sim.u])
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-11 * (1 + np.abs(want).max()))
+
+
+def test_loop_channels_refuses_unknown_groups():
+    from minimax_track.errors import InputError
+    from minimax_track.loop_statespace import loop_channels
+    plant = small_plant()
+    with pytest.raises(InputError, match="inputs must be"):
+        loop_channels(plant, stand_in(plant), inputs=("q",))
+    with pytest.raises(InputError, match="outputs must be"):
+        loop_channels(plant, stand_in(plant), outputs="e")

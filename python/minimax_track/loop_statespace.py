@@ -18,7 +18,17 @@ simulator's own loop is in C++ (``cpp/``), not here.
 import numpy as np
 
 from .controller import gains_for
+from .errors import InputError
 from .plant import core_plant
+
+#: Input groups of :func:`loop_channels`: the reference level ``r_k``, its increment
+#: ``dr_k = r_{k+1} - r_k``, the disturbance ``d``, its random walk ``w`` and the sensor
+#: noise ``v``.
+LOOP_INPUTS = ("r", "dr", "d", "w", "v")
+#: Output groups of :func:`loop_channels`: the tracking error ``e_k = yr_k - r_k``, the
+#: state estimation error ``xe_k = xhat_k - x_k``, the disturbance estimation error
+#: ``de_k = dhat_k - (d_k + w_k)`` and the input ``u``.
+LOOP_OUTPUTS = ("e", "xe", "de", "u")
 
 
 def closed_loop_matrices(plant, design):
@@ -95,3 +105,53 @@ def closed_loop_statespace(plant, design, dt=None):
         outputs=names("x", n) + names("xhat", n) + names("dhat", nd) + names("u", m)
         + names("yr", r) + names("y", p),
         states=names("x", n) + names("zp", n + nd))
+
+
+def loop_channels(plant, design, inputs=LOOP_INPUTS, outputs=("e",)):
+    """The closed loop from chosen input groups to chosen output groups, ``(A, B, C, D)``.
+
+    The loop of :func:`closed_loop_matrices` with the reference written as level and
+    increment (``r_{k+1} = r_k + dr_k``), so that each group is a signal a user can bound.
+
+    Parameters
+    ----------
+    plant, design : Plant, Design
+    inputs : sequence of str
+        Groups of :data:`LOOP_INPUTS`, stacked in this order (``r``, ``dr``: r columns each;
+        ``d``, ``w``: nd; ``v``: nv).
+    outputs : sequence of str
+        Groups of :data:`LOOP_OUTPUTS`, stacked in this order (``e``: r rows; ``xe``: n;
+        ``de``: nd; ``u``: m).
+
+    Returns
+    -------
+    A : (2n+nd, 2n+nd)
+    B : (2n+nd, k) ndarray
+    C : (l, 2n+nd) ndarray
+    D : (l, k) ndarray
+    """
+    for name, given, known in (("inputs", inputs, LOOP_INPUTS), ("outputs", outputs, LOOP_OUTPUTS)):
+        bad = [g for g in given if g not in known]
+        if bad or not given or isinstance(given, str):
+            raise InputError(f"{name} must be a non-empty sequence of {known}, got {given!r}")
+    A, B, C, D = closed_loop_matrices(plant, design)
+    pc = core_plant(plant)
+    n, nd, m, r, p = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0], pc.C.shape[0])
+    nv = pc.V.shape[1]
+    cols = dict(r1=slice(0, r), r0=slice(r, 2 * r), d=slice(2 * r, 2 * r + nd),
+                w=slice(2 * r + nd, 2 * r + 2 * nd), v=slice(2 * r + 2 * nd, 2 * r + 2 * nd + nv))
+    # r1 = r0 + dr: the level drives both reference columns, the increment only r1.
+    in_map = {"r": lambda M: M[:, cols["r1"]] + M[:, cols["r0"]], "dr": lambda M: M[:, cols["r1"]],
+              "d": lambda M: M[:, cols["d"]], "w": lambda M: M[:, cols["w"]],
+              "v": lambda M: M[:, cols["v"]]}
+    rows = np.cumsum([0, n, n, nd, m, r, p])
+    x_, xh_, dh_, u_, yr_ = (slice(rows[i], rows[i + 1]) for i in range(5))
+    Cg = {"e": C[yr_], "xe": C[xh_] - C[x_], "de": C[dh_], "u": C[u_]}
+    Dg = {"e": D[yr_].copy(), "xe": D[xh_] - D[x_], "de": D[dh_].copy(), "u": D[u_]}
+    Dg["e"][:, cols["r0"]] -= np.eye(r)  # e = yr - r
+    Dg["de"][:, cols["d"]] -= np.eye(nd)  # the filter estimates d + w
+    Dg["de"][:, cols["w"]] -= np.eye(nd)
+    Bs = np.hstack([in_map[g](B) for g in inputs])
+    Cs = np.vstack([Cg[g] for g in outputs])
+    Ds = np.vstack([np.hstack([in_map[g](Dg[o]) for g in inputs]) for o in outputs])
+    return A, Bs, Cs, Ds
