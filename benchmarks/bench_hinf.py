@@ -18,6 +18,7 @@ Targets (issue 11): agreement to 1e-7 relative; mt at least 5x faster than pytho
 """
 
 import argparse
+import os
 import sys
 
 import _timing
@@ -42,27 +43,6 @@ def quadrotor_loop(np, mt):
     return loop.A, loop.B[:, ins], loop.C[outs, :], loop.D[np.ix_(outs, ins)]
 
 
-def dense_peak(np, A, B, C, D, points=4001):
-    """max sigma over a grid, refined by a local grid around the best point: a lower bound."""
-    n = A.shape[0]
-
-    def sigma(w):
-        return np.linalg.svd(C @ np.linalg.solve(np.exp(1j * w) * np.eye(n) - A, B) + D,
-                             compute_uv=False)[0]
-
-    # From 1e-4: the quadrotor loop's unseen modes at z = 1 make G(1) singular for numpy.
-    w = np.linspace(1e-4, np.pi, points)
-    s = np.array([sigma(x) for x in w])
-    k = int(np.argmax(s))
-    lo, hi = w[max(k - 1, 0)], w[min(k + 1, points - 1)]
-    for _ in range(4):
-        ww = np.linspace(lo, hi, 41)
-        ss = np.array([sigma(x) for x in ww])
-        j = int(np.argmax(ss))
-        lo, hi = ww[max(j - 1, 0)], ww[min(j + 1, 40)]
-    return max(s.max(), ss.max())
-
-
 def main(argv=None):
     parser = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.split("\n")[0]))
     args = parser.parse_args(argv)
@@ -72,6 +52,8 @@ def main(argv=None):
     import numpy as np
     import control
     import minimax_track as mt
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+    from support.frequency import dense_peak  # the tests' numpy reference sweep
 
     print(f"bench_hinf: {repeats} repeats (interleaved), median per call; "
           f"numpy {np.__version__}, control {control.__version__}")
@@ -92,7 +74,7 @@ def main(argv=None):
         except Exception as e:  # a failing peer is reported, not fatal
             g_pc = None
             print(f"  {label}: control.norm failed: {type(e).__name__}: {e}")
-        ref = dense_peak(np, A, B, C, D)
+        ref = dense_peak(A, B, C, D)
         fns = {"mt.hinf_norm": lambda: mt.hinf_norm((A, B, C, D))}
         if g_pc is not None:
             fns["control.norm"] = lambda: control.norm(sys_, "inf")  # timed at its default tol

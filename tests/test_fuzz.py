@@ -20,6 +20,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import minimax_track as mt
+from support.frequency import dense_sigma
 from support.riccati import dare_residual
 
 EXAMPLES = int(os.environ.get("MT_FUZZ_EXAMPLES", "60"))
@@ -163,6 +164,36 @@ def test_fuzz_dlqr_dlqe(sysm, data):
         assert np.linalg.eigvalsh(P).min(initial=0.0) >= -1e-8 * max(np.abs(P).max(initial=0.0), 1e-300)
         C, G = np.asarray(C).real, np.asarray(G).real
         assert_verified_dare(A.T, C.T, G @ G.T, np.eye(p), P)
+
+
+@FUZZ
+@given(system(), st.data())
+def test_fuzz_hinf_norm_and_sigma_max_response(sysm, data):
+    A, B = sysm
+    n = A.shape[0]
+    m = B.shape[1] if np.ndim(B) == 2 else 0
+    p = data.draw(st.integers(0, 3))
+    C, D = data.draw(matrix(p, n)), data.draw(matrix(p, m))
+    out = call(mt.hinf_norm, (A, B, C, D))
+    event("norm" if out is not None else "refused")
+    if out is not None:
+        gpeak, fpeak = out
+        assert np.isfinite(gpeak) and gpeak >= 0 and 0 <= fpeak <= np.pi
+        Ar, Br, Cr, Dr = (np.asarray(M).real for M in (A, B, C, D))
+        with np.errstate(all="ignore"):
+            sweep = dense_sigma(Ar, Br, Cr, Dr, np.linspace(0, np.pi, 33))
+        # Seen modes are stable, so the sweep is finite wherever numpy's LU is (unseen
+        # unit-circle modes can make e^{jw} I - A singular at their own angle).
+        finite = sweep[np.isfinite(sweep)]
+        scale = max(gpeak, 1e-300)
+        if finite.size and np.isfinite(np.abs(Ar).max(initial=0) * np.abs(Br).max(initial=0)
+                                       * np.abs(Cr).max(initial=0)):
+            # rtol 1e-8 plus rounding of numpy's own LU near resonant poles: 1e-6.
+            assert finite.max() <= scale * (1 + 1e-6) + 1e-12 * np.abs(Dr).max(initial=0)
+    omega = data.draw(st.one_of(st.just(np.linspace(0, np.pi, 5)), matrix(1, 3).map(np.ravel)))
+    got = call(mt.sigma_max_response, (A, B, C, D), omega)
+    if got is not None:
+        assert got.shape == np.shape(omega) and np.all(got >= 0)
 
 
 def spoil(M, bad):

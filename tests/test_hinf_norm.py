@@ -7,15 +7,7 @@ import minimax_track as mt
 
 control = pytest.importorskip("control")
 
-
-def dense_sigma(A, B, C, D, w):
-    """sigma_max(G(e^{jw})) by numpy alone (an LU per frequency), for reference."""
-    n = A.shape[0]
-    out = []
-    for wk in w:
-        G = C @ np.linalg.solve(np.exp(1j * wk) * np.eye(n) - A, B) + D
-        out.append(np.linalg.svd(G, compute_uv=False)[0])
-    return np.array(out)
+from support.frequency import dense_sigma  # noqa: E402
 
 
 def random_stable(rng, n, m, p, radius):
@@ -95,7 +87,8 @@ def test_bad_systems(sys, match):
 
 @pytest.mark.parametrize("kw, match", [
     (dict(rtol=0.0), "rtol must be in"), (dict(rtol=float("nan")), "rtol must be finite"),
-    (dict(max_iter=0), "max_iter must be in"), (dict(dt=-1.0), "dt must be a positive"),
+    (dict(max_iter=0), "max_iter must be in"), (dict(dt=-1.0), "dt must be positive"),
+    (dict(dt="abc"), "dt must be a real number"),
 ])
 def test_bad_options(kw, match):
     with pytest.raises(mt.InputError, match=match):
@@ -126,3 +119,16 @@ def test_quadrotor_closed_loop_disturbance_to_error():
     w = np.linspace(1e-3, np.pi, 2001)
     assert dense_sigma(A, B, C, D, w).max() <= gpeak * (1 + 2e-8)
     assert dense_sigma(A, B, C, D, [fpeak * loop.dt])[0] == pytest.approx(gpeak, rel=1e-10)
+
+
+def test_sigma_max_response_is_inf_on_a_pole_of_the_circle():
+    # 1 / (z - 1) at w = 0: unbounded, reported as inf (not NaN); finite elsewhere.
+    s = mt.sigma_max_response(([[1.0]], [[1.0]], [[1.0]], [[0.0]]), [0.0, np.pi])
+    assert s[0] == np.inf and s[1] == pytest.approx(0.5, rel=1e-15)
+
+
+def test_extreme_scales_do_not_overflow_the_level_set():
+    # B = 1e300, C = 1e-101: the norm 1e199 / (1 - a) is representable, gamma^2 is not.
+    a = 0.125
+    g, w = mt.hinf_norm(([[a]], [[1e300]], [[1e-101]], [[0.0]]))
+    assert g == pytest.approx(1e199 / (1 - a), rel=1e-12) and w == 0.0

@@ -9,40 +9,40 @@ verifies it on an independent frequency sweep before it returns.
 import numpy as np
 
 from . import _core
-from ._convert import as_matrix, as_vector, core_options
+from ._convert import as_float, as_matrix, as_vector, core_options
 from .errors import InputError
+
+
+def _resolve_dt(dt, sys_dt):
+    """The sampling time of a system with ``sys_dt`` (True: none) when the caller gave ``dt``
+    (None: keep the system's): a positive finite float, or True for rad/sample."""
+    given = None if dt is None or dt is True else as_float(dt, "dt", positive=True)
+    own = None if sys_dt is True else as_float(sys_dt, "the system's dt", positive=True)
+    if given is not None and own is not None and given != own:
+        raise InputError(f"dt = {given!r} contradicts the system's dt = {own!r}")
+    out = own if own is not None else given
+    return True if out is None else out
 
 
 def _discrete_statespace(sys, dt):
     """(A, B, C, D, dt, state names) of a control.StateSpace / TransferFunction or of a
     tuple ``(A, B, C, D)``; ``dt`` True means frequencies in rad/sample."""
-    names = []
     if isinstance(sys, (tuple, list)):
         if len(sys) != 4:
             raise InputError(f"a system given as a tuple must be (A, B, C, D), got {len(sys)} items")
         A, B, C, D = (as_matrix(M, name) for M, name in zip(sys, "ABCD"))
-        sys_dt = True if dt is None else dt
-    elif all(hasattr(sys, k) for k in ("dt", "ninputs", "noutputs")):
-        import control  # only when given one of its objects
-        ss = control.ss(sys)
-        A, B, C, D = (as_matrix(getattr(ss, k), k) for k in "ABCD")
-        names = list(getattr(ss, "state_labels", []) or [])
-        if ss.dt == 0:
-            raise InputError("hinf_norm needs a discrete-time system, got a continuous-time one "
-                             "(dt = 0); discretise it first, e.g. with control.c2d")
-        sys_dt = True if ss.dt is None else ss.dt
-        if dt is not None and dt is not True and sys_dt is not True and float(dt) != float(sys_dt):
-            raise InputError(f"dt = {dt!r} contradicts the system's dt = {sys_dt!r}")
-        if dt is not None and sys_dt is True:
-            sys_dt = dt
-    else:
+        return A, B, C, D, _resolve_dt(dt, True), []
+    if not all(hasattr(sys, k) for k in ("dt", "ninputs", "noutputs")):
         raise InputError("sys must be a control.StateSpace, a control.TransferFunction or a "
                          f"tuple (A, B, C, D), got {type(sys).__name__}")
-    if sys_dt is not True:
-        if isinstance(sys_dt, bool) or not np.isfinite(float(sys_dt)) or float(sys_dt) <= 0:
-            raise InputError(f"dt must be a positive finite sampling time or True, got {sys_dt!r}")
-        sys_dt = float(sys_dt)
-    return A, B, C, D, sys_dt, names
+    import control  # only when given one of its objects
+    ss = control.ss(sys)
+    if ss.dt == 0:
+        raise InputError("hinf_norm needs a discrete-time system, got a continuous-time one "
+                         "(dt = 0); discretise it first, e.g. with control.c2d")
+    A, B, C, D = (as_matrix(getattr(ss, k), k) for k in "ABCD")
+    names = list(getattr(ss, "state_labels", []) or [])
+    return A, B, C, D, _resolve_dt(dt, True if ss.dt in (None, True) else ss.dt), names
 
 
 def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):
@@ -106,7 +106,7 @@ def sigma_max_response(sys, omega, *, dt=None):
     Returns
     -------
     (k,) ndarray
-        ``sigma_max(G(e^{j omega dt}))``.
+        ``sigma_max(G(e^{j omega dt}))``; ``inf`` at a pole on the unit circle.
     """
     A, B, C, D, sys_dt, _ = _discrete_statespace(sys, dt)
     w = as_vector(omega, "omega") * (1.0 if sys_dt is True else sys_dt)

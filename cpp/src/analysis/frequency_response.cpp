@@ -1,6 +1,10 @@
 #include "minimax_track/analysis/frequency_response.hpp"
 
 #include <complex>
+#include <limits>
+#include <utility>
+
+#include "minimax_track/linalg/validate.hpp"
 
 namespace mt {
 
@@ -44,21 +48,45 @@ double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
     if (y) *y = CVec::Zero(G.rows());
     return 0.0;
   }
+  // e^{jw} on a pole: the response is unbounded there (0 / 0 and Inf - Inf give NaN).
+  if (!G.allFinite()) {
+    if (u) *u = CVec::Zero(G.cols());
+    if (y) *y = CVec::Zero(G.rows());
+    return std::numeric_limits<double>::infinity();
+  }
   if (u || y) {
     Eigen::JacobiSVD<CMat> svd(G, (u ? Eigen::ComputeThinV : 0) | (y ? Eigen::ComputeThinU : 0));
     if (u) *u = svd.matrixV().col(0);
     if (y) *y = svd.matrixU().col(0);
     return svd.singularValues()(0);
   }
-  if (G.rows() == 1 || G.cols() == 1) return G.norm();
+  // Squares below: scaled by the largest entry first, so that |G| near 1e200 or 1e-200
+  // neither overflows nor underflows (JacobiSVD above scales itself).
+  const double scale = G.cwiseAbs().maxCoeff();
+  if (scale == 0.0) return 0.0;
+  const CMat Gs = G / scale;
+  if (G.rows() == 1 || G.cols() == 1) return scale * Gs.norm();
   // The largest eigenvalue of the smaller Gram matrix: sigma_max^2 to relative rounding (only
   // small singular values lose digits by squaring), several times cheaper than a complex SVD.
-  const CMat W = G.rows() < G.cols() ? CMat(G * G.adjoint()) : CMat(G.adjoint() * G);
+  const CMat W = Gs.rows() < Gs.cols() ? CMat(Gs * Gs.adjoint()) : CMat(Gs.adjoint() * Gs);
   Eigen::SelfAdjointEigenSolver<CMat> es(W, Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, es.eigenvalues()(W.rows() - 1)));
+  return scale * std::sqrt(std::max(0.0, es.eigenvalues()(W.rows() - 1)));
+}
+
+void check_system(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {
+  check_square(A, "A");
+  const long n = A.rows();
+  check_shape(B, "B", n, -1);
+  check_shape(C, "C", -1, n);
+  check_shape(D, "D", C.rows(), B.cols());
+  for (auto [M, name] : {std::pair<const Mat*, const char*>{&A, "A"}, {&B, "B"}, {&C, "C"},
+                         {&D, "D"}})
+    check_finite(*M, name);
 }
 
 Vec sigma_max_response(const Mat& A, const Mat& B, const Mat& C, const Mat& D, const Vec& w) {
+  check_system(A, B, C, D);
+  check_finite(w, "omega");
   const FrequencyResponse G(A, B, C, D);
   Vec s(w.size());
   for (long i = 0; i < w.size(); ++i) s(i) = G.sigma_max(w(i));

@@ -32,11 +32,18 @@ constexpr double kResonant = 0.2;
 
 // Frequencies in [0, pi] where sigma_max(G(e^{jw})) = gamma: the unit-circle eigenvalues
 // of the level-gamma symplectic pencil (see the header).
-std::vector<double> crossings(const Mat& A, const Mat& B, const Mat& C, const Mat& D,
+std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const Mat& D0,
                               double gamma) {
   const long n = A.rows();
+  // The level gamma of G is the level 1 of G / gamma = D / gamma + C~ (zI - A)^-1 B~ with
+  // B~ = B t / sqrt(gamma), C~ = C / (t sqrt(gamma)), t^2 = |C| / |B|: |B~| = |C~|, so that
+  // neither gamma^2 nor B B' overflows or underflows at extreme scales (the fuzz found
+  // B = 1e300, C = 1e-101 giving gamma^2 = Inf).
+  const double bn = B0.norm(), cn = C0.norm();
+  const double t = (bn > 0.0 && cn > 0.0) ? std::sqrt(cn) / std::sqrt(bn) : 1.0;
+  const Mat B = B0 * (t / std::sqrt(gamma)), C = C0 / (t * std::sqrt(gamma)), D = D0 / gamma;
   Mat R = -D.transpose() * D;
-  R.diagonal().array() += gamma * gamma;
+  R.diagonal().array() += 1.0;
   Eigen::LLT<Mat> llt(R);  // gamma > sigma_max(D), so R > 0
   if (llt.info() != Eigen::Success)
     throw Error(ErrorCode::kBreakdown, "hinf_norm: gamma^2 I - D'D is not positive definite "
@@ -94,6 +101,7 @@ std::vector<double> sweep_frequencies(const CVec& poles, double w_peak) {
 
 // Refuses a mode on or outside the circle that the input reaches and the output observes.
 void check_stable_part(const ObservedPart& part, const HinfOptions& opt, long removed) {
+  if (part.A.rows() == 0) return;  // nothing seen (Eigen's EigenSolver needs n > 0)
   Eigen::EigenSolver<Mat> es(part.A, true);
   std::vector<Mode> bad;
   for (long i = 0; i < part.A.rows(); ++i) {
@@ -126,14 +134,8 @@ void validate(const HinfOptions& opt) {
 HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
                    const HinfOptions& opt) {
   validate(opt);
-  check_square(A0, "A");
+  check_system(A0, B0, C0, D);
   const long n = A0.rows();
-  check_shape(B0, "B", n, -1);
-  check_shape(C0, "C", -1, n);
-  check_shape(D, "D", C0.rows(), B0.cols());
-  for (auto [M, name] : {std::pair<const Mat*, const char*>{&A0, "A"}, {&B0, "B"}, {&C0, "C"},
-                         {&D, "D"}})
-    check_finite(*M, name);
 
   HinfNorm out;
   // Unit-circle and unstable modes are allowed only where the transfer function does not
@@ -156,7 +158,9 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   for (double w : start_frequencies(poles)) raise_to(w);
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).
-  const double floor = 1e-14 * (D.norm() + (B.norm() * C.norm()) / (1.0 - spectral_radius(A) + 1e-300));
+  // The Schur form already holds the poles: no third eigen-decomposition of A.
+  const double radius = poles.size() > 0 ? poles.cwiseAbs().maxCoeff() : 0.0;
+  const double floor = 1e-14 * (D.norm() + (B.norm() * C.norm()) / (1.0 - radius + 1e-300));
 
   for (int attempt = 0; attempt < 2; ++attempt) {
     bool converged = false;

@@ -141,6 +141,13 @@ int main() {
     CHECK(std::abs(mt::hinf_norm(Mat(0, 0), Mat(0, 2), Mat(2, 0), D).norm - 4.0) < 1e-15);
     CHECK(mt::hinf_norm(scalar(0.5), Mat(1, 0), scalar(1.0), Mat(1, 0)).norm == 0.0);
     CHECK(mt::hinf_norm(scalar(0.5), scalar(0.0), scalar(1.0), scalar(0.0)).norm == 0.0);
+    // A rotation (modes on the circle) with no output: every state is unobserved, so the
+    // seen part is empty and the norm is that of D (the fuzz found a crash here).
+    const double c = std::cos(0.3), s = std::sin(0.3);
+    Mat R(2, 2);
+    R << c, -s, s, c;
+    CHECK(mt::hinf_norm(R, Mat::Ones(2, 1), Mat(0, 2), Mat(0, 1)).norm == 0.0);
+    CHECK(mt::hinf_norm(R, Mat(2, 0), Mat::Ones(1, 2), Mat(1, 0)).removed_modes == 2);
   }
   // Bad input: NaN, wrong shapes, options out of range.
   {

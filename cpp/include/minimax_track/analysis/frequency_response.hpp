@@ -22,7 +22,7 @@ class FrequencyResponse {
   CMat at(double w) const;
 
   /// sigma_max(G(e^{jw})); with u / y: the right (input) and left (output) unit singular
-  /// vectors that belong to it.
+  /// vectors that belong to it. +Inf (and zero vectors) where e^{jw} is a pole.
   double sigma_max(double w, CVec* u = nullptr, CVec* y = nullptr) const;
 
   /// The eigenvalues of A (the diagonal of its Schur form).
@@ -37,7 +37,12 @@ class FrequencyResponse {
   CMat Ct_, D_;
 };
 
+/// Checks that (A, B, C, D) is a state-space quadruple: A n x n, B n x m, C p x n, D p x m,
+/// all finite. Throws Error kShape or kNotFinite naming the matrix.
+void check_system(const Mat& A, const Mat& B, const Mat& C, const Mat& D);
+
 /// sigma_max(G(e^{jw})) at each frequency of w (rad/sample): a singular-value plot.
+/// Preconditions (checked): as check_system, and w finite.
 Vec sigma_max_response(const Mat& A, const Mat& B, const Mat& C, const Mat& D, const Vec& w);
 
 }  // namespace mt
