@@ -132,3 +132,10 @@ def test_extreme_scales_do_not_overflow_the_level_set():
     a = 0.125
     g, w = mt.hinf_norm(([[a]], [[1e300]], [[1e-101]], [[0.0]]))
     assert g == pytest.approx(1e199 / (1 - a), rel=1e-12) and w == 0.0
+
+
+def test_a_huge_input_still_reaches_a_unit_mode():
+    # |B| = 1e300: its norm must not overflow, or the mode at 1 looks unreachable and is
+    # silently removed (the fuzz found the norm of D returned instead of a refusal).
+    with pytest.raises(mt.InputError, match="lambda = 1"):
+        mt.hinf_norm(([[1.0]], [[1e300]], [[1e-101]], [[1e-101]]))

@@ -39,7 +39,7 @@ std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const 
   // B~ = B t / sqrt(gamma), C~ = C / (t sqrt(gamma)), t^2 = |C| / |B|: |B~| = |C~|, so that
   // neither gamma^2 nor B B' overflows or underflows at extreme scales (the fuzz found
   // B = 1e300, C = 1e-101 giving gamma^2 = Inf).
-  const double bn = B0.norm(), cn = C0.norm();
+  const double bn = B0.stableNorm(), cn = C0.stableNorm();
   const double t = (bn > 0.0 && cn > 0.0) ? std::sqrt(cn) / std::sqrt(bn) : 1.0;
   const Mat B = B0 * (t / std::sqrt(gamma)), C = C0 / (t * std::sqrt(gamma)), D = D0 / gamma;
   Mat R = -D.transpose() * D;
@@ -160,7 +160,8 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // when B, C vanish on the observed part and D = 0).
   // The Schur form already holds the poles: no third eigen-decomposition of A.
   const double radius = poles.size() > 0 ? poles.cwiseAbs().maxCoeff() : 0.0;
-  const double floor = 1e-14 * (D.norm() + (B.norm() * C.norm()) / (1.0 - radius + 1e-300));
+  const double floor =
+      1e-14 * (D.stableNorm() + (B.stableNorm() * C.stableNorm()) / (1.0 - radius + 1e-300));
 
   for (int attempt = 0; attempt < 2; ++attempt) {
     bool converged = false;

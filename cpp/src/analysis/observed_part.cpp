@@ -22,9 +22,10 @@ Mat new_directions(const Mat& V, Mat X, double tol) {
 Mat reachable_subspace(const Mat& A, const Mat& B, double rtol) {
   const long n = A.rows();
   Mat V(n, 0);
-  const double bn = B.size() ? B.norm() : 0.0;
+  // stableNorm: |B| = 1e300 must not overflow to Inf (B / Inf = 0 would look unreachable).
+  const double bn = B.size() ? B.stableNorm() : 0.0;
   if (n == 0 || bn == 0.0) return V;
-  const double tol = rtol * std::max(1.0, A.norm());
+  const double tol = rtol * std::max(1.0, A.stableNorm());
   Mat fresh = new_directions(V, B / bn, tol);
   while (fresh.cols() > 0 && V.cols() < n) {
     Mat grown(n, V.cols() + fresh.cols());
