@@ -13,7 +13,7 @@ import pytest
 from minimax_track import cli
 
 PNGS = ("quadrotor_references.png", "quadrotor_errors.png", "quadrotor_trajectory.png",
-        "quadrotor_estimators.png")
+        "quadrotor_estimators.png", "quadrotor_guarantees.png")
 
 
 def _check_results(out, runs):
@@ -30,6 +30,9 @@ def _check_results(out, runs):
     assert float(rows[0]["gamma"]) == pytest.approx(a["gamma"])
     with open(os.path.join(out, "quadrotor_table.txt")) as fh:
         assert "3.2825" in fh.read()
+    with open(os.path.join(out, "quadrotor_guarantees.txt")) as fh:
+        text = fh.read()
+    assert "What minimax buys" in text and "LQG servo" in text
 
 
 def test_quadrotor_no_plots(tmp_path, capsys):
@@ -39,6 +42,7 @@ def test_quadrotor_no_plots(tmp_path, capsys):
     assert rc == 0
     captured = capsys.readouterr()
     assert "paper" in captured.out and "gamma" in captured.out  # the table on stdout
+    assert "What minimax buys" in captured.out
     assert "[2/3] run 'linear'" in captured.err  # progress on stderr
     _check_results(out, ["linear", "linear+w"])
     assert not any(f.endswith(".png") for f in os.listdir(out))
@@ -53,6 +57,13 @@ def test_quadrotor_with_plots(tmp_path):
         with open(os.path.join(out, name), "rb") as fh:
             data = fh.read()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
+
+
+def test_quadrotor_no_guarantees(tmp_path):
+    out = str(tmp_path / "res")
+    assert cli.main(["quadrotor", "--out", out, "--duration", "1", "--no-plots", "--quiet",
+                     "--no-nonlinear", "--no-variants", "--no-guarantees"]) == 0
+    assert not os.path.exists(os.path.join(out, "quadrotor_guarantees.txt"))
 
 
 def test_bad_arguments(capsys):

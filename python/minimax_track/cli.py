@@ -1,6 +1,6 @@
 """The ``minimax-track`` command.
 
-    minimax-track quadrotor --out results/     # Section V: table, figures, results JSON/CSV
+    minimax-track quadrotor --out results/     # Section V: tables, figures, results JSON/CSV
     minimax-track study CONFIG.toml ...        # parameter studies (minimax_track.study.cli)
 
 ``python -m minimax_track ...`` is the same command.
@@ -65,11 +65,26 @@ def cmd_quadrotor(args):
                    nonlinear=args.nonlinear, variants=not args.no_variants, progress=say)
     table = comparison_table(comp)
     print(table, flush=True)
+    guar = None
+    if not args.no_guarantees:
+        say("what minimax buys: the LQ tracker and the LQG servo (python-control)")
+        tg = time.perf_counter()
+        from .scenarios.quadrotor_spiral.guarantees import compare_guarantees, guarantees_table
+        guar = compare_guarantees(comp.designs["A"], duration=args.duration, seed=args.seed,
+                          wind_scale=args.wind_scale)
+        guar_table = guarantees_table(guar)
+        print("\n" + guar_table, flush=True)
+        comp.settings["timing"]["guarantees"] = time.perf_counter() - tg
     written = []
     txt = os.path.join(args.out, "quadrotor_table.txt")
     with open(txt, "w") as fh:
         fh.write(table + "\n")
     written.append(txt)
+    if guar is not None:
+        gtxt = os.path.join(args.out, "quadrotor_guarantees.txt")
+        with open(gtxt, "w") as fh:
+            fh.write(guar_table + "\n")
+        written.append(gtxt)
     rows = comp.rows()
     csv_path = os.path.join(args.out, "quadrotor_runs.csv")
     _write_csv(rows, csv_path)
@@ -78,7 +93,7 @@ def cmd_quadrotor(args):
         say("plotting")
         from .scenarios.plots import save_figures
         tp = time.perf_counter()
-        written += save_figures(comp, args.out)
+        written += save_figures(comp, args.out, guarantees=guar)
         comp.settings["timing"]["plots"] = time.perf_counter() - tp
     comp.settings["timing"]["total"] = time.perf_counter() - t0
     json_path = os.path.join(args.out, "quadrotor_results.json")
@@ -118,7 +133,8 @@ def build_parser():
         description="Design the minimax tracker for the quadrotor (the paper's weights), fly the "
                     "ascending spiral on the linear and the nonlinear model without and with "
                     "stochastic wind, compare the estimator variants, print the table beside the "
-                    "paper's numbers and write figures (PNG), a CSV and a JSON to --out.")
+                    "paper's numbers, compare with the LQ tracker and an LQG servo (what minimax "
+                    "buys) and write figures (PNG), the tables, a CSV and a JSON to --out.")
     q.add_argument("--out", default="results", metavar="DIR",
                    help="output directory (default: results)")
     q.add_argument("--duration", type=float, default=60.0, metavar="S",
@@ -131,6 +147,9 @@ def build_parser():
     q.add_argument("--no-variants", action="store_true",
                    help="only the four main runs (no estimator / Qx / sensor-noise variants)")
     q.add_argument("--no-plots", action="store_true", help="do not write the figures")
+    q.add_argument("--no-guarantees", action="store_true",
+                   help="skip the comparison with the LQ tracker and the LQG servo (issue 11; "
+                        "it imports python-control, about 1 s)")
     q.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     q.set_defaults(func=cmd_quadrotor)
 

@@ -6,9 +6,12 @@ importing this module changes no global backend).
 * :func:`plot_trajectory` — Fig. 3: the spatial trajectory against the reference spiral
   (3-D, and the top view where the deviations are visible).
 * :func:`plot_estimators` — beyond the paper: the velocity errors of the estimator variants.
+* :func:`plot_guarantees` — what minimax buys (issue 11): sigma_max of the disturbance
+  responses of the minimax design, the LQ tracker and the LQG servo, with gamma.
 
-Every function takes a :class:`~minimax_track.scenarios.quadrotor_spiral.Comparison` and a
-path, and returns the path. Styles: colour = stochastic wind (red without w, magenta with w,
+Every function takes a :class:`~minimax_track.scenarios.quadrotor_spiral.Comparison` (or,
+:func:`plot_guarantees`, a :class:`~.quadrotor_spiral.guarantees.Guarantees`) and a path,
+and returns the path. Styles: colour = stochastic wind (red without w, magenta with w,
 as in the paper), line style = plant (solid linear model, dashed nonlinear), reference blue.
 """
 
@@ -207,8 +210,49 @@ def plot_estimators(comp, path):
     return _save(fig, path)
 
 
-def save_figures(comp, out_dir, prefix="quadrotor_"):
-    """All figures into ``out_dir``; returns the list of paths written."""
+_GUAR = {"minimax": dict(color="tab:red", ls="-"), "lq": dict(color="tab:blue", ls="--"),
+         "lqg": dict(color="tab:green", ls="-.")}
+
+
+def plot_guarantees(g, path, points=400):
+    """sigma_max against frequency (Hz, log axes) of each design's real loop from d to e
+    (left) and of its state-feedback channel, the game's (right, with gamma)."""
+    from ..norms import sigma_max_response
+    from .quadrotor_spiral.guarantees import input_group
+
+    rows = list(g.rows.values())
+    plant = rows[0].controller.plant
+    dt = float(plant.dt)
+    f = np.logspace(-3, np.log10(0.5 / dt), int(points))
+    w = 2 * np.pi * f
+    fig = _figure(12, 5.2)
+    ax_loop, ax_game = fig.subplots(1, 2)
+    for row in rows:
+        st = _GUAR[row.name]
+        s = sigma_max_response(input_group(row.loop, plant, "d"), w, dt=dt)
+        lab = f"{row.label}: " + (row.hinf_d_e_note or f"{row.hinf_d_e:.4f}")
+        ax_loop.loglog(f, s, lw=1.2, label=lab, **st)
+        s = sigma_max_response(row.channel, w, dt=dt)
+        ax_game.loglog(f, s, lw=1.2, label=f"{row.label}: l2 gain {row.l2_gain:.4f}", **st)
+    gamma = g.rows["minimax"].gamma
+    ax_game.axhline(gamma, color="k", lw=0.8, ls=":", label=f"gamma = {gamma:.4f} (minimax)")
+    for ax in (ax_loop, ax_game):
+        ax.set_xlabel("frequency (Hz)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="lower left")
+    ax_loop.set_title("real loop (plant, filter, law):\nd (m/s^2) -> e = Cr x - r (SI units)",
+                      fontsize=9)
+    ax_loop.set_ylabel("sigma_max")
+    ax_game.set_title("game channel, state feedback on phi = A - B K1:\n"
+                      "Rd^(1/2) dd -> [Q2^(1/2) Cr dx; Ru^(1/2) du]", fontsize=9)
+    fig.suptitle("What minimax buys: the minimax design, the LQ tracker (gamma -> inf) and an LQG "
+                 "servo (python-control), same plant, filter and weights", fontsize=10)
+    return _save(fig, path)
+
+
+def save_figures(comp, out_dir, prefix="quadrotor_", guarantees=None):
+    """All figures into ``out_dir`` (:func:`plot_guarantees` too when ``guarantees``, a
+    :class:`~.quadrotor_spiral.guarantees.Guarantees`, is given); returns the paths written."""
     import os
     os.makedirs(out_dir, exist_ok=True)
     paths = [plot_references(comp, os.path.join(out_dir, prefix + "references.png")),
@@ -216,4 +260,6 @@ def save_figures(comp, out_dir, prefix="quadrotor_"):
              plot_trajectory(comp, os.path.join(out_dir, prefix + "trajectory.png"))]
     if any(k.startswith("phi: ") or k.startswith("Qx=0: ") for k in comp.results):
         paths.append(plot_estimators(comp, os.path.join(out_dir, prefix + "estimators.png")))
+    if guarantees is not None:
+        paths.append(plot_guarantees(guarantees, os.path.join(out_dir, prefix + "guarantees.png")))
     return paths

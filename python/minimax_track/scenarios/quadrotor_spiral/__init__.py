@@ -35,7 +35,11 @@ Where things are, one job per module:
 * :mod:`.metrics`: :func:`scenario_metrics` and :data:`METRIC_NAMES`;
 * :mod:`.analysis`: :func:`design_info`, :func:`estimator_dynamics`;
 * :mod:`.comparison`: :data:`DESIGNS`, :data:`RUNS`, :func:`run_all`, :class:`Comparison`;
-* :mod:`.table`: :func:`comparison_table`.
+* :mod:`.table`: :func:`comparison_table`;
+* :mod:`.lqg_servo`: the yardstick designed with python-control alone (:func:`design_lqg_servo`,
+  :func:`servo_loop`, :func:`fly_servo`; imports python-control when called);
+* :mod:`.guarantees`: what minimax buys (issue 11): the minimax design, the LQ tracker
+  (gamma -> inf) and the LQG servo (:func:`compare_guarantees`, :func:`guarantees_table`).
 
 The parameter studies (issue 5) use :func:`paper_weights`, :func:`spiral_reference`,
 :func:`design_quadrotor`, :func:`run` and :func:`scenario_metrics`.
@@ -45,6 +49,9 @@ from .analysis import binding_condition, design_info, estimator_dynamics
 from .comparison import DESIGNS, RUNS, Comparison, run_all
 from .flight import run
 from .geometry import reference_trajectory, spatial_trajectory
+from .guarantees import (GUARANTEE_COLUMNS, LQ_GAMMA, Column, Guarantees, compare_guarantees,
+                         guarantees_table)
+from .lqg_servo import INTEGRATOR_TIME, LqgServo, design_lqg_servo, fly_servo, servo_loop
 from .metrics import METRIC_NAMES, nan_metrics, scenario_metrics, steady_window
 from .problem import (D_EARTH, IDX, PAPER, QX_RATE_STD, SPIRAL, TS, WIND_BOUND, design_quadrotor,
                       linear_plant, paper_weights, spiral_reference)
@@ -61,4 +68,8 @@ __all__ = [
     "design_info", "estimator_dynamics", "binding_condition",
     # the comparison
     "DESIGNS", "RUNS", "Comparison", "run_all", "comparison_table",
+    # what minimax buys: the LQ tracker and the LQG servo beside it
+    "compare_guarantees", "guarantees_table", "Guarantees", "GUARANTEE_COLUMNS", "Column",
+    "LQ_GAMMA",
+    "design_lqg_servo", "LqgServo", "servo_loop", "fly_servo", "INTEGRATOR_TIME",
 ]
