@@ -82,11 +82,15 @@ def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):
     return result.norm, result.peak_frequency / (1.0 if sys_dt is True else sys_dt)
 
 
-def hinf_norm_result(sys, *, dt=None, rtol=1e-8, max_iter=None):
+def hinf_norm_result(sys, *, dt=None, rtol=1e-8, max_iter=None, state_names=None):
     """The core's full result of :func:`hinf_norm` (``norm``, ``upper``, ``peak_frequency``
     in rad/sample, ``input_direction``, ``output_direction``, ``iterations``, ``sweep_max``,
-    ``removed_modes``) and the system's dt (True: none)."""
+    ``removed_modes``) and the system's dt (True: none). ``state_names`` (n strings) name
+    the states in the error about a mode the system sees (default: the system's own
+    labels, else x<i>)."""
     A, B, C, D, sys_dt, names = _discrete_statespace(sys, dt)
+    if state_names is not None:
+        names = list(state_names)
     opt = core_options(_core.HinfOptions(), rtol=rtol, max_iter=max_iter)
     opt.state_names = [str(n) for n in names]
     return _core.hinf_norm(A, B, C, D, opt), sys_dt
