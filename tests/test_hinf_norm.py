@@ -139,3 +139,17 @@ def test_a_huge_input_still_reaches_a_unit_mode():
     # silently removed (the fuzz found the norm of D returned instead of a refusal).
     with pytest.raises(mt.InputError, match="lambda = 1"):
         mt.hinf_norm(([[1.0]], [[1e300]], [[1e-101]], [[1e-101]]))
+
+
+def test_norm_just_above_sigma_max_of_d():
+    # e = yr - r of the quadrotor loop has D = -1 from the reference: the start frequencies
+    # see less than |D| = 1, where the level set is undefined (it used to raise "gamma^2 I -
+    # D'D is not positive definite"). The norm is >= |D| (maximum modulus) and attained.
+    from minimax_track.loop_statespace import loop_channels
+    from minimax_track.scenarios.quadrotor_spiral import design_quadrotor
+    des = design_quadrotor()
+    A, B, C, D = loop_channels(des.plant, des, inputs=("r",), outputs=("e",))
+    sys = (A, B[:, 3:4], C[3:4], D[3:4, 3:4])
+    g, w = mt.hinf_norm(sys)
+    assert g >= 1.0
+    assert dense_sigma(*sys, [w])[0] == pytest.approx(g, rel=1e-9)

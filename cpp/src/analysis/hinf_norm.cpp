@@ -160,8 +160,15 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // when B, C vanish on the observed part and D = 0).
   // The Schur form already holds the poles: no third eigen-decomposition of A.
   const double radius = poles.size() > 0 ? poles.cwiseAbs().maxCoeff() : 0.0;
-  const double floor =
+  const double zero_level =
       1e-14 * (D.stableNorm() + (B.stableNorm() * C.stableNorm()) / (1.0 - radius + 1e-300));
+  // The norm is at least sigma_max(D) = |G(infinity)| (maximum modulus: G is analytic outside
+  // the disc), while the level set needs gamma > sigma_max(D) (gamma^2 I - D'D > 0). A first
+  // lower bound below sigma_max(D) (a peak the start frequencies missed, e.g. e = yr - r with
+  // D = -I) therefore starts the iteration just above sigma_max(D).
+  const double d_level =
+      D.size() > 0 ? (1.0 + 2.0 * opt.rtol) * Eigen::JacobiSVD<Mat>(D).singularValues()(0) : 0.0;
+  const double floor = std::max(zero_level, d_level);
 
   for (int attempt = 0; attempt < 2; ++attempt) {
     bool converged = false;

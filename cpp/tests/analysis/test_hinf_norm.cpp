@@ -149,6 +149,21 @@ int main() {
     CHECK(mt::hinf_norm(R, Mat::Ones(2, 1), Mat(0, 2), Mat(0, 1)).norm == 0.0);
     CHECK(mt::hinf_norm(R, Mat(2, 0), Mat::Ones(1, 2), Mat(1, 0)).removed_modes == 2);
   }
+  // The level set needs gamma > sigma_max(D) (gamma^2 I - D'D > 0); the norm is >= |D|, so
+  // a first lower bound below |D| must start the iteration just above |D| instead.
+  {
+    // |G| = |-1 + 0.3 / (e^{jw} + 0.9)| is 0.84 at w = 0 and 4 at w = pi.
+    const mt::HinfNorm h = mt::hinf_norm(scalar(-0.9), scalar(0.3), scalar(1.0), scalar(-1.0));
+    CHECK(std::abs(h.norm - 4.0) < 1e-12 && std::abs(h.peak_frequency - kPi) < 1e-12);
+    // e = yr - r style: D = -I with a tracking loop (G(1) = 0), peak above 1 between.
+    Mat A(2, 2), B(2, 1), C(1, 2);
+    A << 0.5, 0.2, -0.2, 0.5;
+    B << 1, 0;
+    C << 0.25, 0.25;
+    const double g1 = (C * (Mat::Identity(2, 2) - A).inverse() * B)(0, 0);
+    const mt::HinfNorm t = mt::hinf_norm(A, B, C / g1, scalar(-1.0));
+    CHECK(t.norm >= 1.0 && std::abs(t.norm - dense_max(A, B, C / g1, scalar(-1.0))) < 1e-9 * t.norm);
+  }
   // Bad input: NaN, wrong shapes, options out of range.
   {
     mt::ErrorCode code{};
