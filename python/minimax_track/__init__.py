@@ -37,6 +37,7 @@ from .plant import Plant  # noqa: E402
 from .riccati import dare, dlqe, dlqe_filter, dlqr, solve_dare  # noqa: E402
 from .signals import EarthFrame, GaussianNoise, UniformNoise, realisation_seed  # noqa: E402
 from .simulate import SimulationResult, buffer_pool_bytes, release_buffers, simulate  # noqa: E402
+from .worst_case import LoopNorms, WorstCase, loop_norms, worst_case_disturbance  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -50,8 +51,10 @@ __all__ = [
     "simulate", "SimulationResult", "monte_carlo", "MonteCarloResult",
     "tracking_metrics", "Metrics", "release_buffers", "buffer_pool_bytes",
     "closed_loop_statespace",
-    # analysis: the H-infinity norm and singular-value response of a discrete-time system
-    "hinf_norm", "sigma_max_response",
+    # analysis: the H-infinity norm and singular-value response of a discrete-time system;
+    # the guarantees of a design (the real loop's norms, the worst-case disturbance)
+    "hinf_norm", "sigma_max_response", "loop_norms", "LoopNorms", "worst_case_disturbance",
+    "WorstCase",
     # signals: references, disturbances, noise sources, the earth frame
     "signals", "GaussianNoise", "UniformNoise", "EarthFrame", "realisation_seed",
     # errors and warnings

@@ -6,6 +6,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_matrix
+from . import worst_case
 from .controller import Controller
 from .errors import InputError
 
@@ -149,6 +150,22 @@ class Design:
         r_inf = r[-1] if r_inf is None else np.asarray(r_inf, dtype=float).reshape(-1)
         return _core.finite_horizon(self._core, self.plant.B, self.weights.Ru,
                                     np.ascontiguousarray(r - r_inf))
+
+    def loop_norms(self, inputs=("d", "w", "v"), *, per_output=False, rtol=1e-8):
+        """H-infinity norms of the real closed loop (plant, filter, law (17)) from each input
+        group to the tracking error, naming the channels that see the estimator's unit modes
+        (ERRATA E11). Not bounded by gamma. See :func:`minimax_track.worst_case.loop_norms`."""
+        return worst_case.loop_norms(self, inputs, per_output=per_output, rtol=rtol)
+
+    def worst_case_disturbance(self, n_steps, *, loop="state_feedback", kind="sinusoid",
+                               amplitude=1.0, tol=None, max_iter=None, rtol=1e-8):
+        """The worst sinusoidal or finite-length disturbance of ``n_steps`` samples for the
+        game channel (``loop="state_feedback"``, gain <= gamma) or the real loop's ``d -> e``
+        (``loop="closed_loop"``, a ``d`` that :func:`minimax_track.simulate` takes). See
+        :func:`minimax_track.worst_case.worst_case_disturbance`."""
+        return worst_case.worst_case_disturbance(self, n_steps, loop=loop, kind=kind,
+                                                 amplitude=amplitude, tol=tol,
+                                                 max_iter=max_iter, rtol=rtol)
 
     def summary(self):
         """A few lines: gamma, the spectral radii and any failed check."""

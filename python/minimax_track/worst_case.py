@@ -17,7 +17,6 @@ Two loops are meant by "the loop" here:
 import re
 
 import numpy as np
-import scipy.linalg
 
 from . import _core
 from ._convert import as_float, as_int, core_options
@@ -225,7 +224,7 @@ def _channel(design, loop):
     # w = L' dd with Rd = L L' (the Cholesky factor of certificate.cpp), so dd = L'^-1 w.
     Lrd = np.linalg.cholesky(weights.Rd)
     def unweight(w):
-        return scipy.linalg.solve_triangular(Lrd, w.T, trans="T", lower=True).T
+        return np.linalg.solve(Lrd.T, w.T).T  # numpy only: scipy is an optional extra
     return (A, B, C, np.zeros((C.shape[0], B.shape[1]))), unweight
 
 

@@ -25,6 +25,7 @@ import warnings
 
 import numpy as np
 
+from ... import _core
 from ...errors import InputError, NumericalError
 from ...loop_statespace import LOOP_INPUTS, loop_channels
 from ...norms import hinf_norm
@@ -48,16 +49,13 @@ FLIGHTS = {"linear": False, "linear+w": True}
 TRACKED = (("u", "cm/s"), ("v", "cm/s"), ("psi", "deg"), ("Z", "cm"))
 
 
-def _sqrt_psd(M):
-    """Symmetric square root of a positive semidefinite matrix (eigen-decomposition)."""
-    lam, V = np.linalg.eigh(0.5 * (M + M.T))
-    return (V * np.sqrt(np.clip(lam, 0.0, None))) @ V.T
-
-
-def _disturbance_input(Bd, Rd):
-    """``Bd Rd^(-1/2)`` with the Cholesky factor ``Rd = Lr Lr'`` (certificate.cpp's)."""
-    Lr = np.linalg.cholesky(Rd)
-    return np.linalg.solve(Lr, Bd.T).T
+def _certificate_channel(phi, B, Bd, K, Cr, weights):
+    """``(A, B, C, D)`` of the certificate's channel built by the C++ ``game_channel``
+    (cpp/src/design/certificate.cpp, the code behind ``report["l2_gain"]``): ``A = phi - B K``,
+    input ``Bd Rd^(-1/2)``, output ``[Q2^(1/2) Cr; -Ru^(1/2) K]``, ``D = 0``."""
+    g = _core.game_channel(phi, B, Bd, K, Cr, weights._to_core())
+    A, Bw, C = np.array(g.A), np.array(g.B), np.array(g.C)
+    return A, Bw, C, np.zeros((C.shape[0], Bw.shape[1]))
 
 
 def game_channel(design, total_input=False):
@@ -66,16 +64,14 @@ def game_channel(design, total_input=False):
     ``A = phi - B Kx2`` (n, n), ``B = Bd Rd^(-1/2)`` (n, 2 nd), ``C = [Q2^(1/2) Cr;
     -Ru^(1/2) Kx2]`` (r + m, n), ``D = 0``: from ``Rd^(1/2) dd`` to ``[Q2^(1/2) Cr dx;
     Ru^(1/2) du]`` under the game's input ``du = -Kx2 dx`` (on top of step 1's ``-K1 x``,
-    which the game's cost does not weigh). The mirror of ``game_channel`` in
-    cpp/src/design/certificate.cpp (its H-infinity norm is ``report["l2_gain"]``).
-    With ``total_input`` the output weighs the whole input ``-Kx dx = -(K1 + Kx2) dx``.
+    which the game's cost does not weigh); its H-infinity norm is ``report["l2_gain"]``.
+    With ``total_input`` the output weighs the whole input ``-Kx dx = -(K1 + Kx2) dx``
+    (the same loop: ``A - B Kx = phi - B Kx2``).
     """
-    p, w = design.plant, design.weights
-    U = np.linalg.cholesky(w.Ru).T  # Ru = U' U
-    K = design.Kx if total_input else design.Kx2
-    C = np.vstack([_sqrt_psd(w.Q2) @ p.Cr, -U @ K])
-    B = _disturbance_input(design.Bd, w.Rd)
-    return design.phi - p.B @ design.Kx2, B, C, np.zeros((C.shape[0], B.shape[1]))
+    p = design.plant
+    if total_input:
+        return _certificate_channel(p.A, p.B, design.Bd, design.Kx, p.Cr, design.weights)
+    return _certificate_channel(design.phi, p.B, design.Bd, design.Kx2, p.Cr, design.weights)
 
 
 def servo_game_channel(servo, weights, K1, total_input=False):
@@ -93,13 +89,12 @@ def servo_game_channel(servo, weights, K1, total_input=False):
     p = servo.plant
     Aq, Bq = integrator_augmented(p)
     K = np.hstack([servo.Kx, servo.Kq])
-    Kdu = K if total_input else K - np.hstack([np.asarray(K1), np.zeros((p.m, p.r))])
+    K1q = np.zeros_like(K) if total_input else np.hstack([np.asarray(K1), np.zeros((p.m, p.r))])
     Bdist = np.zeros((p.n + p.r, 2 * p.nd))
     Bdist[:p.n, :p.nd] = p.G
-    U = np.linalg.cholesky(weights.Ru).T
-    C = np.vstack([np.hstack([_sqrt_psd(weights.Q2) @ p.Cr, np.zeros((p.r, p.r))]), -U @ Kdu])
-    B = _disturbance_input(Bdist, weights.Rd)
-    return Aq - Bq @ K, B, C, np.zeros((C.shape[0], B.shape[1]))
+    Crq = np.hstack([p.Cr, np.zeros((p.r, p.r))])
+    # phi - B (K - K1q) = Aq - Bq K, weighing du = -(K - K1q) [dx; dq].
+    return _certificate_channel(Aq - Bq @ K1q, Bq, Bdist, K - K1q, Crq, weights)
 
 
 def input_group(loop, plant, group):
