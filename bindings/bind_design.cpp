@@ -27,7 +27,10 @@ static mt_bind::Register reg([](py::module_& m) {
       .def_readwrite("symmetry", &mt::Tolerances::symmetry)
       .def_readwrite("definite", &mt::Tolerances::definite)
       .def_readwrite("rank", &mt::Tolerances::rank)
-      .def_readwrite("cond", &mt::Tolerances::cond);
+      .def_readwrite("cond", &mt::Tolerances::cond)
+      .def_readwrite("circle", &mt::Tolerances::circle)
+      .def_readwrite("backward", &mt::Tolerances::backward)
+      .def_readwrite("steady_state", &mt::Tolerances::steady_state);
 
   py::class_<mt::Weights>(m, "Weights")
       .def(py::init<>())

@@ -40,6 +40,10 @@ class IllConditionedWarning(UserWarning):
     """A verified result of an ill-conditioned problem: some of its digits are not reliable."""
 
 
+class UnboundedWarning(UserWarning):
+    """An l-infinity bound is infinite: the channel sees a mode on or outside the unit circle."""
+
+
 def _make(code, is_input_error, message):
     """Build the exception for a core error code (called by the bindings).
 

@@ -28,7 +28,7 @@ def _discrete_statespace(sys, dt):
         A, B, C, D = (as_matrix(getattr(ss, k), k) for k in "ABCD")
         names = list(getattr(ss, "state_labels", []) or [])
         if ss.dt == 0:
-            raise InputError("hinf_norm needs a discrete-time system, got a continuous-time one "
+            raise InputError("a discrete-time system is needed, got a continuous-time one "
                              "(dt = 0); discretise it first, e.g. with control.c2d")
         sys_dt = True if ss.dt is None else ss.dt
         if dt is not None and dt is not True and sys_dt is not True and float(dt) != float(sys_dt):

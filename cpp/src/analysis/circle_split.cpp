@@ -1,0 +1,142 @@
+#include "minimax_track/analysis/circle_split.hpp"
+
+#include <cmath>
+#include <complex>
+
+#include "minimax_track/linalg/balance.hpp"
+#include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/modes.hpp"
+
+namespace mt {
+
+namespace {
+
+using cd = std::complex<double>;
+using CMat = Eigen::MatrixXcd;
+
+// Invariance of a computed subspace, relative to ||A||: the Schur vectors are backward
+// stable (~eps n ||A||), so 1e-8 only fails when the reordering lost the subspace.
+constexpr double kInvariance = 1e-8;
+// [Qo, Qs] above this condition number: the outer and stable subspaces are too close to
+// decouple (an outer and a stable mode nearly coalescing).
+constexpr double kMaxCondition = 1e12;
+
+// Swaps the diagonal entries k, k+1 of the Schur form T (and updates U): the rotation whose
+// first column is the eigenvector [t12; t22 - t11] of t22 in the 2 x 2 block.
+void swap_adjacent(CMat& T, CMat& U, long k) {
+  const cd v1 = T(k, k + 1), v2 = T(k + 1, k + 1) - T(k, k);
+  const double nv = std::hypot(std::abs(v1), std::abs(v2));
+  if (nv == 0.0) return;
+  Eigen::Matrix2cd Q;
+  Q << v1 / nv, -std::conj(v2) / nv, v2 / nv, std::conj(v1) / nv;
+  T.middleRows(k, 2) = (Q.adjoint() * T.middleRows(k, 2)).eval();
+  T.middleCols(k, 2) = (T.middleCols(k, 2) * Q).eval();
+  U.middleCols(k, 2) = (U.middleCols(k, 2) * Q).eval();
+  T(k + 1, k) = 0.0;
+}
+
+// A real orthonormal basis of the invariant subspace of the eigenvalues with
+// (|lambda| >= bound) == outer: the leading Schur vectors after moving them first, made
+// real (the set is closed under conjugation, so span[Re U1, Im U1] has their number as
+// its dimension).
+Mat invariant_subspace(const Mat& A, const Eigen::ComplexSchur<CMat>& schur, double bound, bool outer) {
+  CMat T = schur.matrixT(), U = schur.matrixU();
+  const long n = A.rows();
+  long k = 0;
+  for (long i = 0; i < n; ++i) {
+    if ((std::abs(T(i, i)) >= bound) != outer) continue;
+    for (long j = i; j > k; --j) swap_adjacent(T, U, j - 1);
+    ++k;
+  }
+  if (k == 0) return Mat(n, 0);
+  Mat M(n, 2 * k);
+  M << U.leftCols(k).real(), U.leftCols(k).imag();
+  Eigen::JacobiSVD<Mat> svd(M, Eigen::ComputeThinU);
+  Mat Q = svd.matrixU().leftCols(k);
+  const double res = (A * Q - Q * (Q.transpose() * A * Q)).norm();
+  if (!(res <= kInvariance * std::max(1.0, A.norm())))
+    throw Error(ErrorCode::kNotVerified,
+                std::string("split_at_circle: the ") + (outer ? "outer" : "stable") +
+                    " invariant subspace (" + std::to_string(k) + " modes) fails its "
+                    "invariance check: ||A Q - Q Q'AQ|| = " + fmt(res) + " (||A|| = " +
+                    fmt(A.norm()) + ")");
+  return Q;
+}
+
+}  // namespace
+
+CircleSplit split_at_circle(const Mat& A0, const Mat& B0, const Mat& C0, double circle,
+                            double rtol) {
+  const long n = A0.rows(), p = C0.rows(), m = B0.cols();
+  // On the balanced system; Qo goes back to the original coordinates at the end.
+  const Vec dsc = balancing_scales(A0);
+  const Mat A = dsc.cwiseInverse().asDiagonal() * A0 * dsc.asDiagonal();
+  const Mat B = dsc.cwiseInverse().asDiagonal() * B0, C = C0 * dsc.asDiagonal();
+  CircleSplit s;
+  s.seen = Eigen::MatrixXi::Zero(p, m);
+  Mat Qo(n, 0), Qs = Mat::Identity(n, n);
+  if (n > 0) {
+    Eigen::ComplexSchur<CMat> schur(A.cast<cd>());
+    if (schur.info() != Eigen::Success)
+      throw Error(ErrorCode::kBreakdown, "split_at_circle: the Schur form failed");
+    Qo = invariant_subspace(A, schur, 1.0 - circle, true);
+    Qs = invariant_subspace(A, schur, 1.0 - circle, false);
+  }
+  const long no = Qo.cols();
+  Mat S(n, n);
+  S << Qo, Qs;
+  const double cond = n ? condition_number(S) : 1.0;
+  if (!(cond <= kMaxCondition))
+    throw Error(ErrorCode::kBreakdown,
+                "split_at_circle: the modes on or outside the circle and the stable ones "
+                "span nearly the same subspace (condition " + fmt(cond) + ")");
+  const Mat SB = n ? Mat(S.partialPivLu().solve(B)) : Mat(0, m);
+  s.Qo = dsc.asDiagonal() * Qo;
+  s.To = Qo.transpose() * A * Qo;
+  s.Bo = SB.topRows(no);
+  s.Co = C * Qo;
+  s.Ts = Qs.transpose() * A * Qs;
+  s.Bs = SB.bottomRows(n - no);
+  s.Cs = C * Qs;
+  // Which channels of the outer part are nonzero: its first no Markov parameters.
+  const Vec cn = C.rowwise().norm(), bn = B.colwise().norm().transpose();  // balanced
+  const double grow = std::max(1.0, s.To.norm());
+  Mat X = s.Bo;
+  double scale = rtol;
+  for (long k = 0; k < no; ++k, scale *= grow) {
+    const Mat M = s.Co * X;
+    for (long i = 0; i < p; ++i)
+      for (long j = 0; j < m; ++j)
+        if (std::abs(M(i, j)) > scale * cn(i) * bn(j)) s.seen(i, j) = 1;
+    X = (s.To * X).eval();
+  }
+  return s;
+}
+
+std::string describe_seen_modes(const CircleSplit& s, long i, long j, double rtol,
+                                const std::vector<std::string>& names) {
+  std::vector<Mode> all, seen;
+  if (s.To.rows() == 0) return "";
+  Eigen::EigenSolver<Mat> es(s.To, true);
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  // Left eigenvectors from V^-1 only when the outer part is diagonalisable enough.
+  const Vec sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(V).singularValues();
+  const bool modal = sv(sv.size() - 1) > 1e-8 * sv(0);
+  const Eigen::MatrixXcd W = modal ? Eigen::MatrixXcd(V.inverse()) : Eigen::MatrixXcd();
+  const Eigen::VectorXcd b = s.Bo.col(j).cast<cd>();
+  const Eigen::RowVectorXcd c = s.Co.row(i).cast<cd>();
+  for (long k = 0; k < s.To.rows(); ++k) {
+    const cd lambda = es.eigenvalues()(k);
+    if (lambda.imag() < 0.0) continue;
+    const Eigen::VectorXcd x = s.Qo.cast<cd>() * V.col(k);
+    const Mode md{lambda, x.cwiseAbs() / x.norm()};
+    all.push_back(md);
+    if (modal && std::abs((W.row(k) * b)(0)) >
+                     rtol * W.row(k).norm() * b.norm() &&
+        std::abs((c * V.col(k))(0)) > rtol * c.norm() * V.col(k).norm())
+      seen.push_back(md);
+  }
+  return describe_modes(seen.empty() ? all : seen, names);
+}
+
+}  // namespace mt
