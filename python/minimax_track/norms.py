@@ -38,7 +38,7 @@ def _discrete_statespace(sys, dt):
     import control  # only when given one of its objects
     ss = control.ss(sys)
     if ss.dt == 0:
-        raise InputError("hinf_norm needs a discrete-time system, got a continuous-time one "
+        raise InputError("a discrete-time system is needed, got a continuous-time one "
                          "(dt = 0); discretise it first, e.g. with control.c2d")
     A, B, C, D = (as_matrix(getattr(ss, k), k) for k in "ABCD")
     names = list(getattr(ss, "state_labels", []) or [])
