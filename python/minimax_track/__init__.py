@@ -24,8 +24,10 @@ if _os.environ.get("MINIMAX_TRACK_CORE_DIR"):
     __path__.insert(0, _os.environ["MINIMAX_TRACK_CORE_DIR"])
 
 from .errors import (DesignError, IllConditionedWarning, InfeasibleError, InputError,  # noqa: E402
-                     NumericalError)
+                     NumericalError, UnboundedWarning)
 from . import signals  # noqa: E402
+from .bounds import (LoopPeakGains, PaperBounds, decay_bound, error_bound,  # noqa: E402
+                     loop_peak_gains, paper_bounds, peak_gain, ramp_error)
 from .controller import Controller  # noqa: E402
 from .design import Design, Weights, design  # noqa: E402
 from .loop_statespace import closed_loop_statespace  # noqa: E402
@@ -55,8 +57,12 @@ __all__ = [
     # the guarantees of a design (the real loop's norms, the worst-case disturbance)
     "hinf_norm", "sigma_max_response", "loop_norms", "LoopNorms", "worst_case_disturbance",
     "WorstCase",
+    # the paper's l_inf bounds as numbers: exact peak-to-peak gains, error bounds, (21)/(23)
+    "peak_gain", "decay_bound", "loop_peak_gains", "LoopPeakGains", "error_bound", "ramp_error",
+    "paper_bounds", "PaperBounds",
     # signals: references, disturbances, noise sources, the earth frame
     "signals", "GaussianNoise", "UniformNoise", "EarthFrame", "realisation_seed",
     # errors and warnings
     "DesignError", "InputError", "NumericalError", "InfeasibleError", "IllConditionedWarning",
+    "UnboundedWarning",
 ]

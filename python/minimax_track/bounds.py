@@ -28,7 +28,7 @@ import numpy as np
 from . import _core
 from ._convert import as_finite_vector, as_float, as_matrix, as_vector, core_options
 from .errors import InputError, NumericalError, UnboundedWarning
-from .loop_statespace import LOOP_INPUTS, loop_channels
+from .loop_statespace import LOOP_INPUTS, loop_channels, loop_state_names
 from .norms import _discrete_statespace
 from .plant import core_plant
 
@@ -105,14 +105,6 @@ def _sizes(plant):
     n, m, nd, r, nv = (pc.A.shape[0], pc.B.shape[1], pc.G.shape[1], pc.Cr.shape[0],
                        pc.V.shape[1])
     return dict(r=r, dr=r, d=nd, w=nd, v=nv), dict(e=r, xe=n, de=nd, u=m, x=n, dhat=nd)
-
-
-def _loop_state_names(plant):
-    """Names of the loop's states ``[x; zp]`` for messages (``zp``: the filter's prior)."""
-    pc = core_plant(plant)
-    n, nd = pc.A.shape[0], pc.G.shape[1]
-    names = list(getattr(plant, "state_names", None) or [f"x{i}" for i in range(n)])
-    return names + [f"zp:{s}" for s in names] + [f"zp:d{i}" for i in range(nd)]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -197,7 +189,7 @@ def loop_peak_gains(design, inputs=LOOP_INPUTS, outputs=("e",), *, tol=1e-9):
     plant = design.plant
     A, B, C, D = loop_channels(plant, design, inputs, outputs)
     in_sizes, out_sizes = _sizes(plant)
-    res = _peak_gain(A, B, C, D, tol, None, _loop_state_names(plant))
+    res = _peak_gain(A, B, C, D, tol, None, loop_state_names(plant))
     out_names = [f"{o}[{i}]" for o in outputs for i in range(out_sizes[o])]
     lower, upper, unbounded, channels = _gains_by_group(res, inputs, in_sizes, out_names)
     return LoopPeakGains(tuple(inputs), tuple(outputs), lower, upper, unbounded,
@@ -308,7 +300,7 @@ def ramp_error(design, dr, d=None):
     seen = np.argwhere(np.array(split.seen))
     if seen.size:
         i, j = seen[0]
-        modes = _core.describe_seen_modes(split, int(i), int(j), rtol, _loop_state_names(plant))
+        modes = _core.describe_seen_modes(split, int(i), int(j), rtol, loop_state_names(plant))
         raise InputError(f"ramp_error: the ramp reaches modes on or outside the unit circle "
                          f"that the error e[{i}] sees ({modes}): there is no steady state")
     Ar, Bp, Cp = np.array(split.Ts), np.array(split.Bs), np.array(split.Cs)
@@ -448,7 +440,7 @@ def paper_bounds(design, *, r_max=0.0, r0=0.0, dr=0.0, d_max=0.0, w_max=0.0, v_m
     # it for (23) (r does not reach xe and dhat: plant and filter get the same u).
     n = pc.A.shape[0]
     *loop, D1 = _sequence_loop(plant, design)
-    res = _peak_gain(*loop, tol, None, _loop_state_names(plant))
+    res = _peak_gain(*loop, tol, None, loop_state_names(plant))
     names = [f"{o}[{i}]" for o, k in (("x", n), ("xe", n), ("dhat", sizes["d"])) for i in range(k)]
     groups = ("r", "d", "w", "v")
     _, upper, unbounded, channels = _gains_by_group(res, groups, sizes, names)

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_matrix
-from . import worst_case
+from . import bounds, worst_case
 from .controller import Controller
 from .errors import InputError
 
@@ -166,6 +166,27 @@ class Design:
         return worst_case.worst_case_disturbance(self, n_steps, loop=loop, kind=kind,
                                                  amplitude=amplitude, tol=tol,
                                                  max_iter=max_iter, rtol=rtol)
+
+    def peak_gains(self, inputs=("r", "dr", "d", "w", "v"), outputs=("e",), *, tol=1e-9):
+        """Exact peak-to-peak (l_inf -> l_inf) gains of the real loop per channel: the l1 norms
+        of its impulse responses. See :func:`minimax_track.bounds.loop_peak_gains`."""
+        return bounds.loop_peak_gains(self, inputs, outputs, tol=tol)
+
+    def error_bound(self, *, r_max=0.0, dr_max=0.0, d_max=0.0, w_max=0.0, v_max=0.0, tol=1e-9):
+        """Guaranteed maximum ``|e_i|`` (r,) for inputs bounded per component (attained by the
+        sign of the impulse response). See :func:`minimax_track.bounds.error_bound`."""
+        return bounds.error_bound(self, r_max=r_max, dr_max=dr_max, d_max=d_max, w_max=w_max,
+                                  v_max=v_max, tol=tol)
+
+    def ramp_error(self, dr, d=None):
+        """Theorem 2 exactly: the steady tracking error (r,) for the ramp ``r_k = r_0 + k dr``
+        (and a constant disturbance d). See :func:`minimax_track.bounds.ramp_error`."""
+        return bounds.ramp_error(self, dr, d)
+
+    def paper_bounds(self, **kwargs):
+        """The paper's bounds (21) and (23), with K and R_sigma computed, beside the exact ones.
+        See :func:`minimax_track.bounds.paper_bounds`."""
+        return bounds.paper_bounds(self, **kwargs)
 
     def summary(self):
         """A few lines: gamma, the spectral radii and any failed check."""

@@ -107,6 +107,14 @@ def closed_loop_statespace(plant, design, dt=None):
         states=names("x", n) + names("zp", n + nd))
 
 
+def loop_state_names(plant):
+    """Names of the closed-loop states ``[x; zp]`` (2n + nd) for messages: ``x:<state>``,
+    ``zp:<state>`` (the filter's prior estimate) and ``zp:<disturbance>``."""
+    dist = list(getattr(plant, "disturbance_names", None) or [f"d{i}" for i in range(plant.nd)])
+    return ([f"x:{s}" for s in plant.state_names] + [f"zp:{s}" for s in plant.state_names]
+            + [f"zp:{s}" for s in dist])
+
+
 def loop_channels(plant, design, inputs=LOOP_INPUTS, outputs=("e",)):
     """The closed loop from chosen input groups to chosen output groups, ``(A, B, C, D)``.
 

@@ -21,7 +21,7 @@ import numpy as np
 from . import _core
 from ._convert import as_float, as_int, core_options
 from .errors import InputError, NumericalError
-from .loop_statespace import LOOP_INPUTS, loop_channels
+from .loop_statespace import LOOP_INPUTS, loop_channels, loop_state_names
 from .norms import hinf_norm_result
 
 LOOPS = ("state_feedback", "closed_loop")
@@ -37,14 +37,6 @@ def _plant_of(design):
         raise InputError(f"design must be a minimax_track Design (with .plant), got "
                          f"{type(design).__name__}")
     return plant
-
-
-def loop_state_names(plant):
-    """Names of the closed-loop states ``[x; zp]`` (2n + nd): ``x:<state>``,
-    ``zp:<state>`` (the filter's prior estimate) and ``zp:<disturbance>``."""
-    dist = list(getattr(plant, "disturbance_names", None) or [f"d{i}" for i in range(plant.nd)])
-    return ([f"x:{s}" for s in plant.state_names] + [f"zp:{s}" for s in plant.state_names]
-            + [f"zp:{s}" for s in dist])
 
 
 class LoopNorms:
