@@ -46,9 +46,10 @@ mt::Series view(const RowRef& a) { return mt::Series(a.data(), a.rows(), a.cols(
 
 mt::SimInputs inputs(const RowRef& r, const RowRef& d, const RowRef& w, const RowRef& v,
                      const mt::Noise& w_noise, const mt::Noise& v_noise,
-                     const mt::EarthFrame& d_frame, const Vec& x0, const Vec& z0) {
+                     const mt::EarthFrame& d_frame, const Vec& x0, const Vec& z0, long preview) {
   mt::SimInputs in;
   in.r = view(r);
+  in.preview = preview;
   in.d = view(d);
   in.w = view(w);
   in.v = view(v);
@@ -77,10 +78,16 @@ static mt_bind::Register reg([](py::module_& m) {
       .def_readwrite("KS2", &mt::ControllerGains::KS2)
       .def_readwrite("Kr", &mt::ControllerGains::Kr)
       .def_readwrite("Kd", &mt::ControllerGains::Kd)
+      .def_readwrite("Kp", &mt::ControllerGains::Kp)
+      .def_readwrite("Ka", &mt::ControllerGains::Ka)
+      .def_readwrite("Kb", &mt::ControllerGains::Kb)
+      .def_property_readonly("preview", &mt::ControllerGains::preview)
       .def("validate", &mt::ControllerGains::validate);
 
   m.def("make_controller_gains", &mt::make_controller_gains, py::arg("plant"), py::arg("Kx"),
-        py::arg("KS2"), py::arg("Kr"), py::arg("Kd"), py::arg("L"));
+        py::arg("KS2"), py::arg("Kr"), py::arg("Kd"), py::arg("L"), py::arg("Kp") = Mat(),
+        py::arg("Ka") = Mat(), py::arg("Kb") = Mat());
+  m.def("preview_window_gains", &mt::preview_window_gains, py::arg("gains"));
 
   py::class_<mt::Controller>(m, "Controller")
       .def(py::init<mt::ControllerGains>(), py::arg("gains"))
@@ -96,7 +103,30 @@ static mt_bind::Register reg([](py::module_& m) {
              c.step(y, r, r_next, ut);
              return ut;
            },
-           py::arg("y"), py::arg("r"), py::arg("r_next"));
+           py::arg("y"), py::arg("r"), py::arg("r_next"))
+      .def_property_readonly("preview", &mt::Controller::preview)
+      .def_property_readonly("window",
+                             [](const mt::Controller& c) {
+                               const long rows = c.preview() ? c.preview() + 1 : 0;
+                               return RowMat(Eigen::Map<const RowMat>(c.window(), rows, c.gains().r()));
+                             })
+      .def("prime",
+           [](mt::Controller& c, const RowRef& refs) { c.prime(refs.data(), refs.rows(), refs.cols()); },
+           py::arg("refs"))
+      .def("step_window",
+           [](mt::Controller& c, const Vec& y, const RowRef& window) {
+             Vec ut(c.gains().m());
+             c.step_window(y, window.data(), window.rows(), window.cols(), ut);
+             return ut;
+           },
+           py::arg("y"), py::arg("window"))
+      .def("step_ahead",
+           [](mt::Controller& c, const Vec& y, const Vec& r_newest) {
+             Vec ut(c.gains().m());
+             c.step_ahead(y, r_newest, ut);
+             return ut;
+           },
+           py::arg("y"), py::arg("r_newest"));
 
   py::class_<mt::LinearPlant, mt::PlantModel, std::shared_ptr<mt::LinearPlant>>(m, "LinearPlant")
       .def(py::init<mt::Plant>(), py::arg("plant"))
@@ -140,16 +170,17 @@ static mt_bind::Register reg([](py::module_& m) {
         [](const mt::Plant& plant, const mt::ControllerGains& gains, const RowRef& r,
            const RowRef& d, const RowRef& w, const RowRef& v, const mt::Noise& w_noise,
            const mt::Noise& v_noise, const mt::EarthFrame& d_frame, const Vec& x0,
-           const Vec& z0, std::uint64_t seed, const mt::PlantModel* model,
+           const Vec& z0, long preview, std::uint64_t seed, const mt::PlantModel* model,
            Eigen::Ref<RowMat> x, Eigen::Ref<RowMat> z, Eigen::Ref<RowMat> u,
            Eigen::Ref<RowMat> yr, Eigen::Ref<RowMat> e) {
-          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
+          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0, preview);
           py::gil_scoped_release release;
           mt::simulate_into(plant, gains, in, seed, model, x, z, u, yr, e);
         },
         py::arg("plant"), py::arg("gains"), py::arg("r"), py::arg("d"), py::arg("w"),
         py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
-        py::arg("x0"), py::arg("z0"), py::arg("seed"), py::arg("model").none(true),
+        py::arg("x0"), py::arg("z0"), py::arg("preview"), py::arg("seed"),
+        py::arg("model").none(true),
         py::arg("x").noconvert(), py::arg("z").noconvert(), py::arg("u").noconvert(),
         py::arg("yr").noconvert(), py::arg("e").noconvert());
 
@@ -157,8 +188,9 @@ static mt_bind::Register reg([](py::module_& m) {
         [](const mt::Plant& plant, const mt::ControllerGains& gains, const RowRef& r,
            const RowRef& d, const RowRef& w, const RowRef& v, const mt::Noise& w_noise,
            const mt::Noise& v_noise, const mt::EarthFrame& d_frame, const Vec& x0,
-           const Vec& z0, std::uint64_t seed, const mt::PlantModel* model, bool record_signals) {
-          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
+           const Vec& z0, long preview, std::uint64_t seed, const mt::PlantModel* model,
+           bool record_signals) {
+          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0, preview);
           py::dict out;
           if (!record_signals && in.N() >= 0) {
             // Trajectories in pooled buffers (buffer_pool.hpp), owned by the numpy arrays.
@@ -195,17 +227,19 @@ static mt_bind::Register reg([](py::module_& m) {
         },
         py::arg("plant"), py::arg("gains"), py::arg("r"), py::arg("d"), py::arg("w"),
         py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
-        py::arg("x0"), py::arg("z0"), py::arg("seed"), py::arg("model").none(true),
+        py::arg("x0"), py::arg("z0"), py::arg("preview"), py::arg("seed"),
+        py::arg("model").none(true),
         py::arg("record_signals"));
 
   m.def("monte_carlo",
         [](const mt::Plant& plant, const std::vector<mt::ControllerGains>& designs,
            const RowRef& r, const RowRef& d, const RowRef& w, const RowRef& v,
            const mt::Noise& w_noise, const mt::Noise& v_noise, const mt::EarthFrame& d_frame,
-           const Vec& x0, const Vec& z0, long realisations, std::uint64_t seed, int threads,
+           const Vec& x0, const Vec& z0, long preview, long realisations, std::uint64_t seed,
+           int threads,
            bool trajectories, std::pair<long, long> win, std::pair<long, long> steady,
            const mt::PlantModel* model) {
-          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0);
+          mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0, preview);
           mt::MonteCarloOptions opt;
           opt.realisations = realisations;
           opt.seed = seed;
@@ -233,7 +267,8 @@ static mt_bind::Register reg([](py::module_& m) {
         },
         py::arg("plant"), py::arg("designs"), py::arg("r"), py::arg("d"), py::arg("w"),
         py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
-        py::arg("x0"), py::arg("z0"), py::arg("realisations"), py::arg("seed"),
+        py::arg("x0"), py::arg("z0"), py::arg("preview"), py::arg("realisations"),
+        py::arg("seed"),
         py::arg("threads"), py::arg("trajectories"), py::arg("window"), py::arg("steady"),
         py::arg("model").none(true));
 

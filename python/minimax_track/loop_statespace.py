@@ -9,6 +9,10 @@ input ``q_k = [r_{k+1}; r_k; d_k; w_k; v_k]`` (2 r + 2 nd + nv), outputs
     x_{k+1} = A x_k + B ut_k + G (d_k + w_k)
     zp_k+1  = Aa z_k + Ba ut_k
 
+With ``preview=Np`` (:mod:`minimax_track.preview`) the window's further references
+``r_{k+2} .. r_{k+1+Np}`` are appended to the input (``q_k = [r_{k+1}; r_k; d_k; w_k; v_k;
+r_{k+2}; ..; r_{k+1+Np}]``, the ``r_k`` columns then zero) and the law is the preview law.
+
 This is the same loop as :func:`minimax_track.simulate.simulate` (without an earth-frame
 rotation or a nonlinear model) as a matrix quadruple, for analysis (poles, frequency
 responses) and to check the simulator against ``control.forced_response``; the
@@ -17,6 +21,7 @@ simulator's own loop is in C++ (``cpp/``), not here.
 
 import numpy as np
 
+from . import _core
 from .controller import gains_for
 from .errors import InputError
 from .plant import core_plant
@@ -31,28 +36,36 @@ LOOP_INPUTS = ("r", "dr", "d", "w", "v")
 LOOP_OUTPUTS = ("e", "xe", "de", "u")
 
 
-def closed_loop_matrices(plant, design):
+def closed_loop_matrices(plant, design, preview=0):
     """``(A, B, C, D)`` of the closed loop (see the module docstring), numpy arrays.
+
+    Parameters
+    ----------
+    plant, design : Plant, Design (or a stand-in without preview)
+    preview : int
+        Steps of preview Np (default 0: the paper's law, today's matrices exactly).
 
     Returns
     -------
     A : (2n+nd, 2n+nd)
-    B : (2n+nd, 2r+2nd+nv)
+    B : (2n+nd, 2r+2nd+nv + Np r)
     C : (n + n + nd + m + r + p, 2n+nd)
-    D : (n + n + nd + m + r + p, 2r+2nd+nv)
+    D : (n + n + nd + m + r + p, 2r+2nd+nv + Np r)
     """
     pc = core_plant(plant)
-    g = gains_for(plant, design)
+    g = gains_for(plant, design, preview)
+    Np = int(g.preview)
     A, Bp, G, Cr, Cm, H, V = (np.array(getattr(pc, k)) for k in "A B G Cr C H V".split())
     Aa, Ba, Ca, L = np.array(g.Aa), np.array(g.Ba), np.array(g.Ca), np.array(g.L)
     Kx, KS2, Kr, Kd = np.array(g.Kx), np.array(g.KS2), np.array(g.Kr), np.array(g.Kd)
     n, nd, m, r, p, nv = A.shape[0], G.shape[1], Bp.shape[1], Cr.shape[0], Cm.shape[0], V.shape[1]
     na = n + nd
-    nq = 2 * r + 2 * nd + nv
+    nq0 = 2 * r + 2 * nd + nv
+    nq = nq0 + Np * r
     # Input blocks: columns of q.
     i_r1, i_r0 = slice(0, r), slice(r, 2 * r)
     i_d, i_w = slice(2 * r, 2 * r + nd), slice(2 * r + nd, 2 * r + 2 * nd)
-    i_v = slice(2 * r + 2 * nd, nq)
+    i_v, i_ahead = slice(2 * r + 2 * nd, nq0), slice(nq0, nq)
     # y = Ys s + Yq q
     Ys = np.hstack([Cm, np.zeros((p, na))])
     Yq = np.zeros((p, nq))
@@ -66,8 +79,13 @@ def closed_loop_matrices(plant, design):
     Kz = np.hstack([-Kx, Kd])
     Us = Kz @ Zs
     Uq = Kz @ Zq
-    Uq[:, i_r1] += Kr - KS2
-    Uq[:, i_r0] += KS2
+    if Np == 0:
+        Uq[:, i_r1] += Kr - KS2
+        Uq[:, i_r0] += KS2
+    else:  # the window gains on r_{k+1} .. r_{k+1+Np}, Kr folded in (as the controller's)
+        Kw = np.array(_core.preview_window_gains(g))
+        Uq[:, i_r1] += Kw[:, :r]
+        Uq[:, i_ahead] += Kw[:, r:]
     # Next state.
     Acl = np.vstack([np.hstack([A, np.zeros((n, na))]) + Bp @ Us, Aa @ Zs + Ba @ Us])
     Bx = Bp @ Uq
@@ -80,19 +98,21 @@ def closed_loop_matrices(plant, design):
     return Acl, Bcl, Ccl, Dcl
 
 
-def closed_loop_statespace(plant, design, dt=None):
+def closed_loop_statespace(plant, design, dt=None, preview=0):
     """The closed loop as a discrete-time ``control.StateSpace`` with named signals.
 
-    Inputs ``r_next[i]``, ``r[i]``, ``d[i]``, ``w[i]``, ``v[i]``; outputs ``x[i]``,
-    ``xhat[i]``, ``dhat[i]``, ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``.
-    ``dt`` defaults to the plant's sample time (True, "unspecified", when it has none).
+    Inputs ``r_next[i]``, ``r[i]``, ``d[i]``, ``w[i]``, ``v[i]`` and with ``preview=Np``
+    ``r_ahead{j}[i]`` (= r_{k+1+j}, j = 1..Np); outputs ``x[i]``, ``xhat[i]``, ``dhat[i]``,
+    ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``. ``dt`` defaults to the
+    plant's sample time (True, "unspecified", when it has none).
     """
     import control
 
     pc = core_plant(plant)
     n, nd, m, r, p, nv = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0],
                           pc.C.shape[0], pc.V.shape[1])
-    A, B, C, D = closed_loop_matrices(plant, design)
+    A, B, C, D = closed_loop_matrices(plant, design, preview)
+    Np = (B.shape[1] - (2 * r + 2 * nd + nv)) // r
     if dt is None:
         dt = getattr(plant, "dt", None) or True
 
@@ -101,7 +121,8 @@ def closed_loop_statespace(plant, design, dt=None):
 
     return control.StateSpace(
         A, B, C, D, dt,
-        inputs=names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd) + names("v", nv),
+        inputs=names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd) + names("v", nv)
+        + [f"r_ahead{j}[{i}]" for j in range(1, Np + 1) for i in range(r)],
         outputs=names("x", n) + names("xhat", n) + names("dhat", nd) + names("u", m)
         + names("yr", r) + names("y", p),
         states=names("x", n) + names("zp", n + nd))

@@ -16,6 +16,7 @@ from ._convert import INT64_MAX, as_int, as_seed
 from .controller import shared_gains
 from .errors import InputError
 from .metrics import Metrics, resolve_window
+from .preview import as_preview
 from .signals import realisation_seed
 from .sim_inputs import prepare_inputs
 
@@ -73,7 +74,7 @@ MAX_THREADS = 1024
 
 def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, model=None, *,
                 realisations=100, N=None, d_frame=None, seed=0, threads=None,
-                trajectories=False, window=None, steady_window=None):
+                trajectories=False, window=None, steady_window=None, preview=0, extend=None):
     """Run ``realisations`` seeded noise realisations of the closed loop (per design).
 
     Parameters
@@ -97,6 +98,10 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     window, steady_window : None, (start, stop) or slice
         Rows of e for RMS/max and for the steady-state error (see
         :func:`minimax_track.metrics.tracking_metrics`).
+    preview : int
+        Steps of preview Np of every design (see :func:`minimax_track.simulate.simulate`).
+    extend : None, "hold" or "ramp"
+        How ``r`` continues past r_N for the window (see :func:`~minimax_track.simulate.simulate`).
 
     Returns
     -------
@@ -106,8 +111,10 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     designs = list(design) if many else [design]
     if not designs:
         raise InputError("design list is empty")
-    gains = [shared_gains(plant, g) for g in designs]
-    kwargs, r_arr = prepare_inputs(plant, gains[0], r, d, w, v, x0, xhat0, model, N, d_frame)
+    Np = as_preview(preview)
+    gains = [shared_gains(plant, g, Np) for g in designs]
+    kwargs, r_arr = prepare_inputs(plant, gains[0], r, d, w, v, x0, xhat0, model, N, d_frame,
+                                   Np, extend)
     # D R tasks are counted in the core's long.
     R = as_int(realisations, "realisations", 1, INT64_MAX // len(gains))
     if threads is None:

@@ -12,6 +12,7 @@ from . import _core
 from ._convert import INT64_MAX, as_int, as_real_array, as_series, as_vector
 from .errors import InputError
 from .plant import core_plant
+from .preview import extend_reference
 from .signals import NoiseSource, core_frame, core_noise
 
 
@@ -61,7 +62,37 @@ def _signal(value, name, rows, cols, allow_noise):
     return _series(value, name, rows, cols), core_noise(None)
 
 
-def prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
+def _rows(arr, nr):
+    """Rows of a reference series (None for a constant)."""
+    if arr.ndim == 2:
+        return arr.shape[0]
+    if arr.ndim == 1 and nr == 1 and arr.size != 1:
+        return arr.size
+    return None
+
+
+def _preview_reference(r, nr, N, preview, extend):
+    """``(steps, r_full)``: the horizon N and the reference r_0 .. r_{N+preview}."""
+    rows = _rows(r, nr)
+    if preview == 0 or rows is None:  # a constant extends itself
+        steps = _steps(r, nr, N)
+        return steps, _series(r, "r", steps + 1 + preview, nr)
+    how = ("give N + 1 + preview rows (the reference runs preview steps past the horizon), "
+           "or extend='hold' / 'ramp'")
+    if extend is None:
+        steps = rows - 1 - preview if N is None else as_int(N, "N", 0, INT64_MAX - 1 - preview)
+        if steps < 0 or rows != steps + 1 + preview:
+            need = f"N + 1 + preview = {steps + 1 + preview}" if N is not None else \
+                f"at least preview + 1 = {preview + 1}"
+            raise InputError(f"r has {rows} rows, too {'short' if rows < steps + 1 + preview else 'long'} "
+                             f"for the preview window of {preview} steps: it needs {need}; {how}")
+        return steps, _series(r, "r", rows, nr)
+    steps = _steps(r, nr, N)
+    return steps, extend_reference(_series(r, "r", steps + 1, nr), preview, extend)
+
+
+def prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame, preview=0,
+                   extend=None):
     """The keyword arguments of ``_core.simulate`` / ``_core.monte_carlo``, and the reference.
 
     Parameters
@@ -71,15 +102,21 @@ def prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
         Of the (first) design; gives the size n + nd of ``xhat0``.
     r, d, w, v, x0, xhat0, model, N, d_frame
         As in :func:`minimax_track.simulate`.
+    preview : int
+        Rows of ``r`` past r_N for the controllers' preview windows (checked >= 0 by the
+        caller).
+    extend : None, "hold" or "ramp"
+        None: ``r`` has N + 1 + preview rows; else it has N + 1 and is extended (see
+        :func:`minimax_track.preview.extend_reference`).
 
     Returns
     -------
     kwargs : dict
-        ``plant``, ``r`` (N+1, r), ``d`` (N, nd) or (0, nd), ``w`` (N, nd) or (0, nd), ``v``
-        (N, nv) or (0, nv), ``w_noise``, ``v_noise``, ``d_frame``, ``x0`` (n,) or (0,),
-        ``z0`` (n+nd,) or (0,), ``model`` (a C++ PlantModel or None).
+        ``plant``, ``r`` (N+1+preview, r), ``preview``, ``d`` (N, nd) or (0, nd), ``w`` (N,
+        nd) or (0, nd), ``v`` (N, nv) or (0, nv), ``w_noise``, ``v_noise``, ``d_frame``,
+        ``x0`` (n,) or (0,), ``z0`` (n+nd,) or (0,), ``model`` (a C++ PlantModel or None).
     r_arr : (N+1, r) ndarray
-        The reference as simulated.
+        The reference over the horizon, r_0 .. r_N.
 
     Raises
     ------
@@ -93,8 +130,10 @@ def prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
     if pm is not None and (pm.r, pm.nd) != (nr, nd):
         raise InputError(f"model has r={pm.r}, nd={pm.nd}; the plant r={nr}, nd={nd}")
     r = as_real_array(r, "r", "a numeric signal")
-    steps = _steps(r, nr, N)
-    r_arr = _series(r, "r", steps + 1, nr)
+    if extend is not None and extend not in ("hold", "ramp"):
+        raise InputError(f"extend must be None, 'hold' or 'ramp', got {extend!r}")
+    steps, r_full = _preview_reference(r, nr, N, preview, extend)
+    r_arr = r_full[:steps + 1] if preview else r_full
     d_arr, _ = _signal(d, "d", steps, nd, allow_noise=False)
     w_arr, w_noise = _signal(w, "w", steps, nd, allow_noise=True)
     v_arr, v_noise = _signal(v, "v", steps, nv, allow_noise=True)
@@ -103,6 +142,6 @@ def prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame):
     # NaN/Inf in x0 and xhat0: the C++ core refuses them ("x0 has NaN or Inf entries").
     x0v = np.zeros(0) if x0 is None else as_vector(x0, "x0", n_model)
     z0v = np.zeros(0) if xhat0 is None else as_vector(xhat0, "xhat0", na)
-    kwargs = dict(plant=pc, r=r_arr, d=d_arr, w=w_arr, v=v_arr, w_noise=w_noise,
+    kwargs = dict(plant=pc, r=r_full, preview=preview, d=d_arr, w=w_arr, v=v_arr, w_noise=w_noise,
                   v_noise=v_noise, d_frame=frame, x0=x0v, z0=z0v, model=pm)
     return kwargs, r_arr

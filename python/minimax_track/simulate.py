@@ -9,6 +9,9 @@ Time convention, for k = 0..N-1::
 
 ``r`` has N+1 rows r_0..r_N, ``d``, ``w`` and ``v`` have N rows. With a nonlinear ``model``
 the same loop runs ``y_k = h(x_k, d_k + w_k) + V v_k``, ``x_{k+1} = f(x_k, ut_k, d_k + w_k)``.
+
+With ``preview=Np`` the controller reads ``r_{k+1} .. r_{k+1+Np}`` (:mod:`.preview`): ``r``
+then runs Np rows past r_N, or ``extend`` says how to continue it.
 """
 
 import numpy as np
@@ -18,6 +21,7 @@ from ._convert import as_seed
 from .controller import shared_gains
 from .errors import InputError
 from .metrics import tracking_metrics
+from .preview import as_preview
 from .sim_inputs import prepare_inputs
 
 
@@ -91,7 +95,8 @@ class SimulationResult:
 
 
 def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, model=None, *,
-             N=None, d_frame=None, seed=0, record_signals=False, out=None):
+             N=None, d_frame=None, seed=0, record_signals=False, out=None, preview=0,
+             extend=None):
     """Run the closed loop of ``plant`` and ``design`` for N steps.
 
     Parameters
@@ -102,7 +107,7 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
         With ``Kx`` (m, n), ``KS2`` (m, r), ``Kr`` (m, r), ``Kd`` (m, nd), ``L`` (n+nd, p):
         a :class:`Design` or a stand-in.
     r : (N+1, r) array_like, or (r,) constant with ``N`` given
-        Reference r_0..r_N.
+        Reference r_0..r_N; with ``preview=Np`` and no ``extend``, (N+1+Np, r): r_0..r_{N+Np}.
     d : (N, nd) array_like, or (nd,) constant, optional
         Deterministic disturbance (default zero); in the earth frame when ``d_frame`` is set.
     w : (N, nd) array_like, (nd,) constant, GaussianNoise or UniformNoise, optional
@@ -130,20 +135,30 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
         it is returned. Repeated runs (studies, sweeps) then reuse their memory instead of
         paying for fresh pages (about a quarter of the time of a long run). Not with
         ``record_signals``. Arrays taken from ``out`` before the call change with it.
+    preview : int
+        Steps of preview Np >= 0 (default 0: the paper's law (17)); Np >= 1 needs a
+        :class:`Design` (see :mod:`minimax_track.preview`).
+    extend : None, "hold" or "ramp"
+        With preview, how ``r`` (then N+1 rows) continues past r_N: ``"hold"`` repeats r_N,
+        ``"ramp"`` continues its last slope. None: ``r`` already runs Np rows past r_N.
 
     Returns
     -------
     SimulationResult
         ``t`` (N+1,), ``x`` (N+1, n), ``xhat`` (N, n), ``dhat`` (N, nd), ``u`` (N, m),
-        ``yr`` (N+1, r), ``e`` (N+1, r); ``y``, ``d``, ``w``, ``v`` with ``record_signals``.
+        ``yr`` (N+1, r), ``e`` (N+1, r); ``y``, ``d``, ``w``, ``v`` with ``record_signals``;
+        ``r`` (N+1, r) is r_0 .. r_N (with preview, the rows past r_N are not kept).
 
     Raises
     ------
     InputError
-        On wrong shapes, NaN/Inf, negative N, bad indices.
+        On wrong shapes, NaN/Inf, negative N, bad indices, a bad ``preview`` or ``extend``,
+        or a reference too short for the preview window (naming both lengths).
     """
-    gains = shared_gains(plant, design)
-    kwargs, r_arr = prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame)
+    Np = as_preview(preview)
+    gains = shared_gains(plant, design, Np)
+    kwargs, r_arr = prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame,
+                                   Np, extend)
     if out is not None:
         if not isinstance(out, SimulationResult):
             raise InputError(f"out must be a SimulationResult, got {type(out).__name__}")

@@ -76,11 +76,21 @@ void check_simulation(const PlantModel& model, const Mat& V, const ControllerGai
     throw Error(ErrorCode::kShape, "V must have p = " + str(p) + " rows, got " + str(V.rows()));
   if (!all_finite(V)) throw Error(ErrorCode::kNotFinite, "V has NaN or Inf entries");
   const long nv = V.cols();
+  if (in.preview < 0)
+    throw Error(ErrorCode::kInvalidOption, "preview rows of r must be >= 0, got " + str(in.preview));
+  if (g.preview() > in.preview)
+    throw Error(ErrorCode::kShape, "the controller previews Np = " + str(g.preview()) +
+                                       " steps: r must run Np = " + str(g.preview()) +
+                                       " rows past r_N, it runs " + str(in.preview));
   if (in.r.rows < 1)
     throw Error(ErrorCode::kShape, "r must have N+1 >= 1 rows (r_0..r_N), got " + str(in.r.rows) +
                                        " (N = " + str(in.r.rows - 1) + ")");
+  if (in.r.rows < 1 + in.preview)
+    throw Error(ErrorCode::kShape, "r must have N+1+preview >= " + str(1 + in.preview) +
+                                       " rows (r_0..r_N and " + str(in.preview) +
+                                       " for the preview window), got " + str(in.r.rows));
   const long N = in.N();
-  check_series(in.r, "r", N + 1, r, false);
+  check_series(in.r, "r", N + 1 + in.preview, r, false);
   check_series(in.d, "d", N, nd, true);
   check_series(in.w, "w", N, nd, true);
   check_series(in.v, "v", N, nv, true);

@@ -85,6 +85,9 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
   if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
   else std::fill(x, x + n, 0.0);
   if (in.z0.size()) ctrl_.reset(in.z0); else ctrl_.reset();
+  // Preview: the window's first Np rows r_1..r_Np before step 0, then one row per step.
+  const long np = ctrl_.preview();
+  if (np) ctrl_.prime(in.r.row(1), np, r);
   const bool rotate = in.d_frame.enabled && !in.d.empty();
   const bool w_noise = in.w_noise.active(), v_noise = in.v_noise.active();
 
@@ -112,8 +115,12 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
     score(k, track(k));
 
     double* refs = ctrl_.references();
-    copy_row(in.r.row(k + 1), r, refs);
-    copy_row(in.r.row(k), r, refs + r);
+    if (np) {
+      copy_row(in.r.row(k + 1 + np), r, refs);
+    } else {
+      copy_row(in.r.row(k + 1), r, refs);
+      copy_row(in.r.row(k), r, refs + r);
+    }
     ctrl_.step_in_place();
     const double* ut = ctrl_.input();
 

@@ -24,13 +24,28 @@ void ControllerGains::validate() const {
   if (Kr.cols() < 1) throw Error(ErrorCode::kShape, "Kr must have at least one column (tracking outputs)");
   check_shape(KS2, "KS2", mm, Kr.cols());
   check_shape(Kd, "Kd", mm, nd);
-  const char* names[] = {"Aa", "Ba", "Ca", "L", "Kx", "KS2", "Kr", "Kd"};
-  const Mat* mats[] = {&Aa, &Ba, &Ca, &L, &Kx, &KS2, &Kr, &Kd};
-  for (int i = 0; i < 8; ++i) check_finite(*mats[i], names[i]);
+  const long rr = Kr.cols();
+  if (Kp.cols() == 0) {
+    if (Ka.size() || Kb.size())
+      throw Error(ErrorCode::kShape, "Ka and Kb are the tail gains of a preview window: "
+                                     "give them with Kp (m x (Np r), Np >= 1), or neither");
+  } else {
+    check_shape(Kp, "Kp", mm, -1);
+    if (Kp.cols() % rr)
+      throw Error(ErrorCode::kShape, "Kp must be m x (Np r) with r = " + std::to_string(rr) +
+                                         ", got " + std::to_string(Kp.rows()) + " x " +
+                                         std::to_string(Kp.cols()));
+    check_shape(Ka, "Ka", mm, rr);
+    check_shape(Kb, "Kb", mm, rr);
+  }
+  const char* names[] = {"Aa", "Ba", "Ca", "L", "Kx", "KS2", "Kr", "Kd", "Kp", "Ka", "Kb"};
+  const Mat* mats[] = {&Aa, &Ba, &Ca, &L, &Kx, &KS2, &Kr, &Kd, &Kp, &Ka, &Kb};
+  for (int i = 0; i < 11; ++i) check_finite(*mats[i], names[i]);
 }
 
 ControllerGains make_controller_gains(const Plant& plant, const Mat& Kx, const Mat& KS2,
-                                      const Mat& Kr, const Mat& Kd, const Mat& L) {
+                                      const Mat& Kr, const Mat& Kd, const Mat& L,
+                                      const Mat& Kp, const Mat& Ka, const Mat& Kb) {
   plant.validate();
   const long n = plant.n(), nd = plant.nd(), m = plant.m(), p = plant.p(), r = plant.r();
   // Check against the plant first so that the message names the design matrix.
@@ -39,6 +54,11 @@ ControllerGains make_controller_gains(const Plant& plant, const Mat& Kx, const M
   check_shape(Kr, "Kr", m, r);
   check_shape(Kd, "Kd", m, nd);
   check_shape(L, "L", n + nd, p);
+  if (Kp.cols() > 0) {
+    check_shape(Kp, "Kp", m, -1);
+    check_shape(Ka, "Ka", m, r);
+    check_shape(Kb, "Kb", m, r);
+  }
   ControllerGains g;
   g.n = n;
   g.nd = nd;
@@ -55,8 +75,27 @@ ControllerGains make_controller_gains(const Plant& plant, const Mat& Kx, const M
   g.KS2 = KS2;
   g.Kr = Kr;
   g.Kd = Kd;
+  g.Kp = Kp;
+  g.Ka = Ka;
+  g.Kb = Kb;
   g.validate();
   return g;
+}
+
+Mat preview_window_gains(const ControllerGains& g) {
+  const long Np = g.preview(), r = g.r(), m = g.m();
+  if (Np < 1) throw Error(ErrorCode::kInvalidOption, "preview_window_gains needs Np >= 1");
+  // sum_j Kp_j (w_j - w_0) + Ka (w_Np - w_0) + Kb (w_Np - w_{Np-1}) + Kr w_0, w_i = r_{k+1+i}
+  Mat Kw = Mat::Zero(m, (Np + 1) * r);
+  auto block = [&](long i) { return Kw.middleCols(i * r, r); };
+  block(0) = g.Kr - g.Ka;
+  for (long j = 1; j <= Np; ++j) {
+    block(j) += g.Kp.middleCols((j - 1) * r, r);
+    block(0) -= g.Kp.middleCols((j - 1) * r, r);
+  }
+  block(Np) += g.Ka + g.Kb;
+  block(Np - 1) -= g.Kb;
+  return Kw;
 }
 
 Controller::Controller(ControllerGains gains) : g_(std::move(gains)) {
@@ -77,11 +116,22 @@ Controller::Controller(ControllerGains gains) : g_(std::move(gains)) {
   Mp_ = PackedMatrix(Mp);
   s1_ = Vec::Zero(a + p);
   s2_ = Vec::Zero(2 * r + a + m);
+  np_ = g_.preview();
+  if (np_) {
+    Mat Kz(m, a);
+    Kz << -g_.Kx, g_.Kd;
+    Kz_ = PackedMatrix(Kz);
+    Kw_ = PackedMatrix(preview_window_gains(g_));
+    ring_ = Vec::Zero(2 * (np_ + 1) * r);
+    ff_ = Vec::Zero(m);
+  }
 }
 
 void Controller::reset() {
   s1_.setZero();
   s2_.setZero();
+  ring_.setZero();
+  head_ = 0;
 }
 
 void Controller::reset(const Vec& zp) {
@@ -91,9 +141,73 @@ void Controller::reset(const Vec& zp) {
   if (!zp.allFinite()) throw Error(ErrorCode::kNotFinite, "controller state has NaN or Inf entries");
   s1_.head(g_.na()) = zp;
   s2_.setZero();
+  ring_.setZero();
+  head_ = 0;
+}
+
+void Controller::need_preview(const char* what) const {
+  if (!np_)
+    throw Error(ErrorCode::kInvalidOption, std::string(what) + " needs a controller with preview "
+                "(Np >= 1); without preview use step(y, r_k, r_{k+1})");
+}
+
+void Controller::prime(const double* refs, long rows, long cols) {
+  need_preview("prime");
+  const long r = g_.r(), W = np_ + 1;
+  if (rows != np_ || cols != r)
+    throw Error(ErrorCode::kShape, "prime takes the Np = " + std::to_string(np_) +
+                                       " references r_{k+1}..r_{k+Np} as " + std::to_string(np_) +
+                                       " x " + std::to_string(r) + ", got " + std::to_string(rows) +
+                                       " x " + std::to_string(cols));
+  // Head 0, rows 1..Np: the step's push writes r_{k+1+Np} into slot 0 and moves the head
+  // to 1, so the window becomes [refs; r_{k+1+Np}].
+  ring_.setZero();
+  head_ = 0;
+  for (long i = 0; i < np_; ++i)
+    for (long c = 0; c < r; ++c) ring_((i + 1) * r + c) = ring_((i + 1 + W) * r + c) = refs[i * r + c];
+}
+
+void Controller::step_window(const Vec& y, const double* window, long rows, long cols, Vec& ut) {
+  need_preview("step_window");
+  const long r = g_.r(), W = np_ + 1;
+  if (rows != W || cols != r)
+    throw Error(ErrorCode::kShape, "the window r_{k+1}..r_{k+1+Np} must be " + std::to_string(W) +
+                                       " x " + std::to_string(r) + " (Np = " + std::to_string(np_) +
+                                       "), got " + std::to_string(rows) + " x " + std::to_string(cols));
+  if (y.size() != g_.p())
+    throw Error(ErrorCode::kShape, "y must have " + std::to_string(g_.p()) + " entries, got " +
+                                       std::to_string(y.size()));
+  if (ut.size() != g_.m())
+    throw Error(ErrorCode::kShape, "ut must have " + std::to_string(g_.m()) + " entries, got " +
+                                       std::to_string(ut.size()));
+  head_ = 0;
+  for (long i = 0; i < W * r; ++i) ring_(i) = ring_(i + W * r) = window[i];
+  Eigen::Map<Vec>(measurement(), g_.p()) = y;
+  step_preview(false);
+  ut = Eigen::Map<const Vec>(input(), g_.m());
+}
+
+void Controller::step_ahead(const Vec& y, const Vec& r_newest, Vec& ut) {
+  need_preview("step_ahead");
+  auto need = [](const Vec& v, long size, const char* name) {
+    if (v.size() != size)
+      throw Error(ErrorCode::kShape, std::string(name) + " must have " + std::to_string(size) +
+                                         " entries, got " + std::to_string(v.size()));
+  };
+  need(y, g_.p(), "y");
+  need(r_newest, g_.r(), "r_newest");
+  need(ut, g_.m(), "ut");
+  Eigen::Map<Vec>(measurement(), g_.p()) = y;
+  Eigen::Map<Vec>(references(), g_.r()) = r_newest;
+  step_preview(true);
+  ut = Eigen::Map<const Vec>(input(), g_.m());
 }
 
 void Controller::step(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut) {
+  if (np_)
+    throw Error(ErrorCode::kInvalidOption,
+                "this controller previews Np = " + std::to_string(np_) +
+                    " steps: use step_ahead(y, r_{k+1+Np}) or step_window(y, r_{k+1..k+1+Np})");
   auto need = [](const Vec& v, long size, const char* name) {
     if (v.size() != size)
       throw Error(ErrorCode::kShape, std::string(name) + " must have " + std::to_string(size) +
@@ -115,11 +229,30 @@ void Controller::step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next,
   ut = Eigen::Map<const Vec>(input(), g_.m());
 }
 
-void Controller::step_in_place() {
+void Controller::step_plain() {
   const long a = g_.na(), r = g_.r();
   double* z = s2_.data() + 2 * r;
   Mz_.apply(s1_.data(), z);                // measurement update
   Ku_.apply(s2_.data(), z + a);            // law (17)
+  Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
+}
+
+void Controller::step_preview(bool push) {
+  const long a = g_.na(), r = g_.r(), m = g_.m(), W = np_ + 1;
+  if (push) {  // r_{k+1+Np} replaces the oldest row r_k, in both copies
+    const long slot = head_;
+    head_ = head_ + 1 == W ? 0 : head_ + 1;
+    const double* in = s2_.data();
+    double* lo = ring_.data() + slot * r;
+    double* hi = lo + W * r;
+    for (long c = 0; c < r; ++c) lo[c] = hi[c] = in[c];
+  }
+  double* z = s2_.data() + 2 * r;
+  double* ut = z + a;
+  Mz_.apply(s1_.data(), z);                // measurement update
+  Kz_.apply(z, ut);                        // -Kx xhat + Kd dhat
+  Kw_.apply(window(), ff_.data());         // Kr r_{k+1} + the previewed feedforward
+  for (long i = 0; i < m; ++i) ut[i] += ff_[i];
   Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
 }
 

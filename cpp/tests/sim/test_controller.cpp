@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <algorithm>
 
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/models/linear_plant.hpp"
@@ -183,6 +185,112 @@ int main() {
     CHECK(a.x.rows() == 2 * 7 * (N + 1));
   }
 
+  // Preview (Np = 3): the step equals the law written out, the ring buffer (prime, then
+  // one reference per step) gives the same bits as whole windows, nothing is allocated,
+  // and the closed loop equals the controller stepped by hand.
+  {
+    const long Np = 3, W = Np + 1;
+    const Mat Kp = Mat::Random(m, Np * r), Ka = Mat::Random(m, r), Kb = Mat::Random(m, r);
+    const mt::ControllerGains gp = mt::make_controller_gains(plant, Kx, KS2, Kr, Kd, L, Kp, Ka, Kb);
+    CHECK(gp.preview() == Np && g.preview() == 0);
+    mt::Controller cp(gp);
+    const long N = 40;
+    mt::RowMat R = mt::RowMat::Random(N + 1 + Np, r);
+    cp.set_state(zp0);
+    Vec u(m);
+    cp.step_window(y, R.row(1).data(), W, r, u);
+    {
+      const Vec zz = zp0 + L * (y - gp.Ca * zp0);
+      auto w = [&](long i) { return Vec(R.row(1 + i).transpose()); };
+      Vec ff = Kr * w(0) + Ka * (w(Np) - w(0)) + Kb * (w(Np) - w(Np - 1));
+      for (long j = 1; j <= Np; ++j) ff += Kp.middleCols((j - 1) * r, r) * (w(j) - w(0));
+      const Vec ref = -Kx * zz.head(n) + Kd * zz.tail(nd) + ff;
+      CHECK((u - ref).norm() < 1e-13 * (1 + ref.norm()));
+    }
+    // Whole windows and the ring: the same bits.
+    mt::Controller ca(gp), cw(gp);
+    ca.reset(zp0);
+    cw.reset(zp0);
+    ca.prime(R.row(1).data(), Np, r);
+    Vec ua(m), uw(m);
+    double diff = 0;
+    for (long k = 0; k < N; ++k) {
+      const Vec yk = Vec::Random(p);
+      ca.step_ahead(yk, Vec(R.row(k + 1 + Np).transpose()), ua);
+      cw.step_window(yk, R.row(k + 1).data(), W, r, uw);
+      diff += (ua - uw).norm() + (ca.state() - cw.state()).norm();
+    }
+    CHECK(diff == 0);
+    CHECK(Eigen::Map<const mt::RowMat>(ca.window(), W, r) == R.middleRows(N, W));
+    {
+      const long before = g_allocs.load();
+      for (int k = 0; k < 1000; ++k) ca.step_ahead(y, r1, ua);
+      for (int k = 0; k < 1000; ++k) ca.step_window(y, R.data(), W, r, ua);
+      check_no_allocation(before, "Controller::step_ahead / step_window");
+    }
+    auto throws = [](mt::ErrorCode code, auto fn) {
+      try { fn(); } catch (const mt::Error& e) { return e.code() == code; }
+      return false;
+    };
+    CHECK(throws(mt::ErrorCode::kInvalidOption, [&] { cp.step(y, r0, r1, u); }));
+    CHECK(throws(mt::ErrorCode::kInvalidOption, [&] { c.step_ahead(y, r1, u); }));
+    CHECK(throws(mt::ErrorCode::kShape, [&] { cp.step_window(y, R.data(), W - 1, r, u); }));
+    CHECK(throws(mt::ErrorCode::kShape, [&] { cp.prime(R.data(), W, r); }));
+    CHECK(throws(mt::ErrorCode::kShape, [&] {  // Kp must be m x (Np r)
+      mt::make_controller_gains(plant, Kx, KS2, Kr, Kd, L, Kp.leftCols(Np * r - 1), Ka, Kb);
+    }));
+    CHECK(throws(mt::ErrorCode::kShape, [&] {  // a tail without a window
+      mt::make_controller_gains(plant, Kx, KS2, Kr, Kd, L, Mat(), Ka, Kb);
+    }));
+
+    // The closed loop (linear plant, no noise) against the controller stepped by hand.
+    mt::SimInputs in;
+    in.r = mt::Series(R);
+    in.preview = Np;
+    mt::RowMat Dd = mt::RowMat::Random(N, nd);
+    in.d = mt::Series(Dd);
+    in.z0 = zp0;
+    CHECK(in.N() == N);
+    mt::SimResult res = mt::simulate(plant, gp, in, 0);
+    CHECK(res.x.rows() == N + 1 && res.u.rows() == N);
+    mt::Controller ch(gp);
+    ch.reset(zp0);
+    ch.prime(R.row(1).data(), Np, r);
+    Vec x = Vec::Zero(n), uk(m);
+    double loop_diff = 0;
+    for (long k = 0; k < N; ++k) {
+      const Vec dk = Dd.row(k).transpose();
+      const Vec yk = plant.C * x + plant.H * dk;
+      ch.step_ahead(yk, Vec(R.row(k + 1 + Np).transpose()), uk);
+      loop_diff = std::max(loop_diff, (uk - res.u.row(k).transpose()).norm() / (1 + uk.norm()));
+      x = plant.A * x + plant.B * uk + plant.G * dk;
+    }
+    // Stacked products in the loop ([C H V], [B A G]): rounding only.
+    CHECK(loop_diff < 1e-12);
+    // A reference too short for the window: kShape naming both.
+    mt::SimInputs shorter = in;
+    shorter.preview = Np - 1;
+    bool named = false;
+    try {
+      mt::simulate(plant, gp, shorter, 0);
+    } catch (const mt::Error& e) {
+      const std::string msg = e.what();
+      named = e.code() == mt::ErrorCode::kShape && msg.find("Np = 3") != std::string::npos &&
+              msg.find("runs 2") != std::string::npos;
+    }
+    CHECK(named);
+    // Monte Carlo: a plain and a preview design on one reference, any number of threads.
+    mt::MonteCarloOptions opt;
+    opt.realisations = 3;
+    opt.trajectories = true;
+    in.w_noise = mt::Noise::gaussian(Mat::Identity(nd, nd));
+    opt.threads = 1;
+    mt::MonteCarloResult a = mt::monte_carlo(plant, {g, gp}, in, opt);
+    opt.threads = 2;
+    mt::MonteCarloResult b = mt::monte_carlo(plant, {g, gp}, in, opt);
+    CHECK((a.u - b.u).norm() == 0 && a.N == N);
+    CHECK((a.u.topRows(3 * N) - a.u.bottomRows(3 * N)).norm() > 0);  // the designs differ
+  }
 
   return mt_test::report();
 }

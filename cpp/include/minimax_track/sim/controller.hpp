@@ -7,6 +7,11 @@
 //   time update         zp_k+1 = Aa z_k + Ba ut_k
 // The time update uses Aa = [[A, G], [0, I]] (built from A, not phi) whatever model the
 // gain L was designed on: that is what the estimator really computes (ERRATA E8).
+//
+// With Np >= 1 steps of preview (design/preview.hpp) the ramp term -KS2 (r_{k+1} - r_k)
+// is replaced by sum_{j=1..Np} Kp_j (r_{k+1+j} - r_{k+1}) + Ka a + Kb b, a = r_{k+1+Np} -
+// r_{k+1}, b = r_{k+1+Np} - r_{k+Np}: the step reads the window r_{k+1..k+1+Np}, held in
+// a ring buffer so that each step needs only the newest reference r_{k+1+Np}.
 #pragma once
 
 #include "minimax_track/linalg/linalg.hpp"
@@ -28,11 +33,17 @@ struct ControllerGains {
   Mat KS2;      ///< m x r
   Mat Kr;       ///< m x r
   Mat Kd;       ///< m x nd
+  // Preview (empty Kp: none, the paper's law (17) with KS2).
+  Mat Kp;       ///< m x (Np r): [Kp_1, .., Kp_Np]
+  Mat Ka;       ///< m x r (Np >= 1; empty otherwise)
+  Mat Kb;       ///< m x r (Np >= 1; empty otherwise)
 
   long na() const { return n + nd; }
   long m() const { return Ba.cols(); }
   long p() const { return Ca.rows(); }
   long r() const { return Kr.cols(); }
+  /// Np, the steps of preview (0: none).
+  long preview() const { return Kr.cols() > 0 ? Kp.cols() / Kr.cols() : 0; }
 
   /// Checks every shape against n, nd (n >= 1, nd >= 0) and finiteness; throws kShape /
   /// kNotFinite naming the matrix and its size.
@@ -40,9 +51,17 @@ struct ControllerGains {
 };
 
 /// Gains for a plant of equation (1) and the five design matrices: builds Aa, Ba, Ca from
-/// the plant and checks Kx (m x n), KS2 (m x r), Kr (m x r), Kd (m x nd), L ((n+nd) x p).
+/// the plant and checks Kx (m x n), KS2 (m x r), Kr (m x r), Kd (m x nd), L ((n+nd) x p),
+/// and with preview Kp (m x (Np r), Np >= 1), Ka and Kb (m x r); Kp with no columns: none.
 ControllerGains make_controller_gains(const Plant& plant, const Mat& Kx, const Mat& KS2,
-                                      const Mat& Kr, const Mat& Kd, const Mat& L);
+                                      const Mat& Kr, const Mat& Kd, const Mat& L,
+                                      const Mat& Kp = Mat(), const Mat& Ka = Mat(),
+                                      const Mat& Kb = Mat());
+
+/// The gains on the window [r_{k+1}; ..; r_{k+1+Np}] of the preview law (Np >= 1), with Kr
+/// folded in: m x ((Np+1) r), block i on r_{k+1+i}. The law's feedforward and reference
+/// terms are this matrix times the window.
+Mat preview_window_gains(const ControllerGains& g);
 
 /// The controller state is the prior estimate zp of [x; d] (before the measurement of the
 /// current step). step() allocates nothing: every buffer is sized at construction.
@@ -72,17 +91,50 @@ class Controller {
   /// As step(), for callers that have already checked the sizes.
   void step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut);
 
+  /// Np = gains().preview().
+  long preview() const { return np_; }
+
+  /// Preview (Np >= 1): one sample with the whole window, rows r_{k+1}, .., r_{k+1+Np}
+  /// ((Np+1) x r, row-major data); it replaces the held window. Throws kShape on sizes,
+  /// kInvalidOption without preview.
+  void step_window(const Vec& y, const double* window, long rows, long cols, Vec& ut);
+  /// Preview (Np >= 1): the references r_{k+1}, .., r_{k+Np} known before the next step
+  /// (Np x r, row-major), so that the steps that follow need only the newest reference.
+  void prime(const double* refs, long rows, long cols);
+  /// Preview (Np >= 1): one sample given the newest reference r_{k+1+Np} (r); the window's
+  /// others are held from the previous steps (or prime()).
+  void step_ahead(const Vec& y, const Vec& r_newest, Vec& ut);
+  /// The window r_{k+1..k+1+Np} of the last step (or as primed: its first row is then not
+  /// yet known and zero), (Np+1) x r row-major; empty without preview.
+  const double* window() const { return ring_.data() + head_ * g_.r(); }
+
   // In-place stepping for the simulator's loop, without copies in and out: write y_k into
   // measurement() (p entries), r_{k+1} and r_k into references() (2r entries, r_{k+1}
-  // first), call step_in_place(), read ut_k from input() (m entries) and the updated
-  // estimate from estimate(). step() is these calls with copies.
+  // first; with preview only r_{k+1+Np}, r entries), call step_in_place(), read ut_k from
+  // input() (m entries) and the updated estimate from estimate(). step() and step_ahead()
+  // are these calls with copies.
   double* measurement() { return s1_.data() + g_.na(); }
   double* references() { return s2_.data(); }
-  void step_in_place();
+  void step_in_place() {
+    if (np_) step_preview(true);
+    else step_plain();
+  }
   const double* input() const { return s2_.data() + 2 * g_.r() + g_.na(); }
 
  private:
+  void step_plain();
+  // The preview law; push: take references() as r_{k+1+Np} into the ring first.
+  void step_preview(bool push);
+  void need_preview(const char* what) const;
+
   ControllerGains g_;
+  long np_ = 0;
+  // Preview: ut = [-Kx, Kd] z + preview_window_gains() window. The window lives in a ring
+  // of Np+1 rows stored twice (rows i and i + Np + 1 equal), so that the Np+1 rows from
+  // head_ on are always contiguous and in time order: one product, no copy of the window.
+  PackedMatrix Kz_, Kw_;
+  Vec ring_, ff_;
+  long head_ = 0;
   // The three stages as one product each (few, larger products are faster than many
   // small ones at these sizes; the result differs from the formulas above by rounding),
   // laid out so that every product reads and writes contiguous slices:

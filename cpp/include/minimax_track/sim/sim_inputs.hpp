@@ -26,7 +26,9 @@ struct Series {
 
 /// Everything a run needs besides the plant and the gains. All views are non-owning.
 struct SimInputs {
-  Series r;          ///< (N+1) x r references, required (N >= 0)
+  Series r;          ///< (N+1+preview) x r references r_0..r_{N+preview}, required (N >= 0)
+  /// Rows of r past r_N, for the controller's preview window (>= its Np; 0 without).
+  long preview = 0;
   Series d;          ///< N x nd deterministic disturbance, or empty (zero)
   Series w;          ///< N x nd stochastic disturbance samples, or empty
   Series v;          ///< N x nv measurement noise samples, or empty
@@ -35,7 +37,7 @@ struct SimInputs {
   EarthFrame d_frame;  ///< when enabled, d is in the earth frame and rotated by x_k
   Vec x0;            ///< initial plant state (model's n), empty: zero
   Vec z0;            ///< prior estimate of [x_0; d_0] (n + nd of the design), empty: zero
-  long N() const { return r.rows - 1; }
+  long N() const { return r.rows - 1 - preview; }
 };
 
 /// Where a run writes its trajectories: row-major storage, nullptr = not recorded.

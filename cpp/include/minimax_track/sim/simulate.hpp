@@ -4,7 +4,8 @@
 //   y_k  = h(x_k, dw_k) + V v_k              (linear: C x_k + H dw_k + V v_k)
 //   ut_k = controller(y_k, r_k, r_{k+1})     (filter update, law (17), filter time update)
 //   x_{k+1} = f(x_k, ut_k, dw_k)             (linear: A x_k + B ut_k + G dw_k)
-// r has N+1 rows r_0..r_N; d, w, v have N rows; x, yr and e = yr - r are recorded for
+// r has N+1 rows r_0..r_N (with a controller that previews Np steps, N+1+P rows, P =
+// in.preview >= Np: ut_k then reads r_{k+1..k+1+Np}); d, w, v have N rows; x, yr and e = yr - r are recorded for
 // k = 0..N, the estimates z_k = [xhat_k; dhat_k], ut_k, y_k, d_k, w_k, v_k for k = 0..N-1.
 #pragma once
 
