@@ -6,7 +6,8 @@ same operations, and of control.forced_response on the same closed loop (built o
 Monte Carlo throughput on 1 and 2 threads. Medians over repeats.
 
 Targets (issue 3): >= 50x the numpy loop, >= 10x forced_response, >= 1e6 steps/s on one
-core, >= 1.8x from the second thread.
+core, >= 1.8x from the second thread. Issue 12: the real quadrotor design on the spiral
+with a preview of Np = 160 steps costs at most 2x the plain law (Np = 0).
 
 The second thread can only give what the machine gives: the same rounds also time a
 compute-bound peer (numpy matrix products on one BLAS thread, the GIL released) on 1 and 2
@@ -37,10 +38,14 @@ import numpy as np  # noqa: E402
 from minimax_track import Plant, dlqe_filter, dlqr  # noqa: E402
 from minimax_track.loop_statespace import closed_loop_statespace  # noqa: E402
 from minimax_track.monte_carlo import monte_carlo  # noqa: E402
+from minimax_track.preview import extend_reference  # noqa: E402
+from minimax_track.scenarios.quadrotor_spiral import TS, design_quadrotor, spiral_reference  # noqa: E402
 from minimax_track.signals import GaussianNoise  # noqa: E402
 from minimax_track.simulate import simulate  # noqa: E402
 
 N_X, N_U, N_D, N_Y, N_R = 14, 4, 3, 14, 4
+#: Steps of preview of the issue-12 case.
+PREVIEW = 160
 
 
 def quad_sized(seed=0):
@@ -138,6 +143,12 @@ def main(args):
     mc_kw = dict(r=s_mc["r"], d=s_mc["d"], w=GaussianNoise(0.01 * np.eye(N_D)),
                  v=GaussianNoise(0.01 * np.eye(N_Y)), realisations=R)
 
+    # Issue 12: the quadrotor's own design (a preview needs a Design) on the spiral, the
+    # reference extended as a ramp beforehand (the loop is timed, not the extension).
+    quad = design_quadrotor()
+    r_quad = spiral_reference(duration=N_mt * TS)
+    r_quad_pv = extend_reference(r_quad, PREVIEW, "ramp")
+
     reuse = simulate(plant, des, **s_mt)
     np_out = numpy_loop(plant, des, Aa, Ca, **s_np)
     cases = {
@@ -146,6 +157,9 @@ def main(args):
         "mt.simulate, out= reused": (N_mt, lambda: simulate(plant, des, **s_mt, out=reuse)),
         "numpy loop, out reused": (N_np, lambda: numpy_loop(plant, des, Aa, Ca, **s_np, out=np_out)),
         "control.forced_response": (N_fr, lambda: control.forced_response(sys, T=T, U=U)),
+        "quadrotor, Np = 0": (N_mt, lambda: simulate(quad.plant, quad, r_quad)),
+        f"quadrotor, Np = {PREVIEW}": (N_mt, lambda: simulate(quad.plant, quad, r_quad_pv,
+                                                                preview=PREVIEW)),
         "mt.monte_carlo, 1 thread": (R * N_mc, lambda: monte_carlo(plant, des, threads=1, **mc_kw)),
         "mt.monte_carlo, 2 threads": (R * N_mc, lambda: monte_carlo(plant, des, threads=2, **mc_kw)),
     }
@@ -186,6 +200,11 @@ def main(args):
     print(f"  mt.simulate / forced_response  {rate[sim] / rate['control.forced_response']:7.1f}x "
           f"({cpu_rate[sim] / cpu_rate['control.forced_response']:.1f}x)   target >= 10x")
     print(f"  mt.simulate steps/s            {rate[sim]:9.3e} ({cpu_rate[sim]:.3e})   target >= 1e6")
+    pv = statistics.median(cpu[f"quadrotor, Np = {PREVIEW}"]) / statistics.median(
+        cpu["quadrotor, Np = 0"])
+    pv_wall = rate["quadrotor, Np = 0"] / rate[f"quadrotor, Np = {PREVIEW}"]
+    print(f"  preview Np = {PREVIEW} / Np = 0       {pv_wall:7.2f}x ({pv:.2f}x)   target <= 2x "
+          f"(quadrotor design, spiral)")
     two, one = rate["mt.monte_carlo, 2 threads"], rate["mt.monte_carlo, 1 thread"]
     busy = statistics.median(cpu["mt.monte_carlo, 2 threads"]) / statistics.median(
         wall["mt.monte_carlo, 2 threads"])

@@ -241,3 +241,28 @@ def test_preview_needs_a_design_and_the_right_step(loop):
     with pytest.raises(mt.InputError, match="refs"):
         ahead.prime(np.zeros((4, plant.r)))
     assert REACH_TOL == 1e-6
+
+
+def test_quadrotor_preview_lowers_its_cost_on_a_sinusoid():
+    # The quadrotor (14 states) with gamma at 2x the smallest feasible one: at the edge of
+    # feasibility the game's law anticipates a worst-case disturbance that is not there, and
+    # preview then trades altitude error for input (measured: Z rms 0.005 -> 0.025 at
+    # Np = 160), which is the minimax optimum, not a tracking one. Here the cost the law
+    # minimises without its disturbance term, mean e' Q2 e + u' Ru u, on body-velocity, yaw
+    # and altitude sinusoids of period 8 s.
+    from minimax_track.scenarios.quadrotor_spiral import TS, design_quadrotor
+
+    D = design_quadrotor(gamma_margin=2.0)
+    plant, Q2, Ru = D.plant, np.asarray(D.weights.Q2), np.asarray(D.weights.Ru)
+    N, period = 4000, 8.0
+    t = np.arange(N + 1 + 160)[:, None] * TS
+    wave = np.sin(2 * np.pi * t / period)
+    r = np.hstack([0.5 * wave, 0.3 * np.cos(2 * np.pi * t / period), 0.2 * wave, 0.1 * wave])
+    cost = []
+    for Np in (0, 10, 40, 160):
+        res = simulate(plant, D, r[:N + 1 + Np], preview=Np)
+        e, u = res.e[800:N], res.u[800:]  # after the start-up transient
+        cost.append(np.mean(np.einsum("ki,ij,kj->k", e, Q2, e) + np.einsum("ki,ij,kj->k", u, Ru, u)))
+    cost = np.array(cost)
+    assert np.all(np.diff(cost) < 0), cost  # measured 167, 108, 57, 49
+    assert cost[-1] < 0.5 * cost[0], cost

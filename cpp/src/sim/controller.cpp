@@ -121,8 +121,9 @@ Controller::Controller(ControllerGains gains) : g_(std::move(gains)) {
     Mat Kz(m, a);
     Kz << -g_.Kx, g_.Kd;
     Kz_ = PackedMatrix(Kz);
-    Kw_ = PackedMatrix(preview_window_gains(g_));
-    ring_ = Vec::Zero(2 * (np_ + 1) * r);
+    Kw_ = WideMatrix(preview_window_gains(g_));
+    ring_ = Vec::Zero(2 * (np_ + 1) * r + 8);
+    ring0_ = aligned_offset(ring_.data());
     ff_ = Vec::Zero(m);
   }
 }
@@ -163,8 +164,9 @@ void Controller::prime(const double* refs, long rows, long cols) {
   // to 1, so the window becomes [refs; r_{k+1+Np}].
   ring_.setZero();
   head_ = 0;
+  double* ring = ring_.data() + ring0_;
   for (long i = 0; i < np_; ++i)
-    for (long c = 0; c < r; ++c) ring_((i + 1) * r + c) = ring_((i + 1 + W) * r + c) = refs[i * r + c];
+    for (long c = 0; c < r; ++c) ring[(i + 1) * r + c] = ring[(i + 1 + W) * r + c] = refs[i * r + c];
 }
 
 void Controller::step_window(const Vec& y, const double* window, long rows, long cols, Vec& ut) {
@@ -181,7 +183,8 @@ void Controller::step_window(const Vec& y, const double* window, long rows, long
     throw Error(ErrorCode::kShape, "ut must have " + std::to_string(g_.m()) + " entries, got " +
                                        std::to_string(ut.size()));
   head_ = 0;
-  for (long i = 0; i < W * r; ++i) ring_(i) = ring_(i + W * r) = window[i];
+  double* ring = ring_.data() + ring0_;
+  for (long i = 0; i < W * r; ++i) ring[i] = ring[i + W * r] = window[i];
   Eigen::Map<Vec>(measurement(), g_.p()) = y;
   step_preview(false);
   ut = Eigen::Map<const Vec>(input(), g_.m());
@@ -243,7 +246,7 @@ void Controller::step_preview(bool push) {
     const long slot = head_;
     head_ = head_ + 1 == W ? 0 : head_ + 1;
     const double* in = s2_.data();
-    double* lo = ring_.data() + slot * r;
+    double* lo = ring_.data() + ring0_ + slot * r;
     double* hi = lo + W * r;
     for (long c = 0; c < r; ++c) lo[c] = hi[c] = in[c];
   }

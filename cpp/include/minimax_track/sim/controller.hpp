@@ -17,6 +17,7 @@
 #include "minimax_track/linalg/linalg.hpp"
 #include "minimax_track/models/plant.hpp"
 #include "minimax_track/sim/packed_matrix.hpp"
+#include "minimax_track/sim/wide_matrix.hpp"
 
 namespace mt {
 
@@ -106,7 +107,7 @@ class Controller {
   void step_ahead(const Vec& y, const Vec& r_newest, Vec& ut);
   /// The window r_{k+1..k+1+Np} of the last step (or as primed: its first row is then not
   /// yet known and zero), (Np+1) x r row-major; empty without preview.
-  const double* window() const { return ring_.data() + head_ * g_.r(); }
+  const double* window() const { return ring_.data() + ring0_ + head_ * g_.r(); }
 
   // In-place stepping for the simulator's loop, without copies in and out: write y_k into
   // measurement() (p entries), r_{k+1} and r_k into references() (2r entries, r_{k+1}
@@ -132,9 +133,12 @@ class Controller {
   // Preview: ut = [-Kx, Kd] z + preview_window_gains() window. The window lives in a ring
   // of Np+1 rows stored twice (rows i and i + Np + 1 equal), so that the Np+1 rows from
   // head_ on are always contiguous and in time order: one product, no copy of the window.
-  PackedMatrix Kz_, Kw_;
+  PackedMatrix Kz_;
+  WideMatrix Kw_;
+  // ring_ from index ring0_ (64-byte aligned at construction: the window's vector loads
+  // then never straddle cache lines when r is a multiple of 4).
   Vec ring_, ff_;
-  long head_ = 0;
+  long ring0_ = 0, head_ = 0;
   // The three stages as one product each (few, larger products are faster than many
   // small ones at these sizes; the result differs from the formulas above by rounding),
   // laid out so that every product reads and writes contiguous slices:
