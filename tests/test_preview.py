@@ -93,7 +93,12 @@ def test_finite_horizon_agrees_in_the_interior(loop):
         fh = D.finite_horizon(r, r_inf=r[k + 1])
         ff = window_feedforward(pg, r, k)
         scale = np.abs(fh.feedforward[k]).max()
-        np.testing.assert_allclose(ff, fh.feedforward[k], rtol=0, atol=1e-7 * scale)
+        # Left out: ||T^j|| past 2 reaches (~1e-12) at both ends, and rounding (measured
+        # 7e-15 relative).
+        np.testing.assert_allclose(ff, fh.feedforward[k], rtol=0, atol=1e-10 * scale)
+        # A window shorter than the reach is not the optimum (measured 5e-3 at Np = 3).
+        short = window_feedforward(preview_gains(D, 3), r, k)
+        assert np.abs(short - fh.feedforward[k]).max() > 1e-4 * scale
         np.testing.assert_allclose(fh.Kx2[k], D.Kx2, rtol=0, atol=1e-9 * np.abs(D.Kx2).max())
         # The runtime controller's law: at zero estimate its input is Kr r_{k+1} + ff.
         ctrl.reset()

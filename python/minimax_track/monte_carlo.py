@@ -112,9 +112,12 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     if not designs:
         raise InputError("design list is empty")
     Np = as_preview(preview)
-    gains = [shared_gains(plant, g, Np) for g in designs]
+    gains = [shared_gains(plant, g) for g in designs]
+    # The inputs are checked before the preview gains are built (O(Np) work).
     kwargs, r_arr = prepare_inputs(plant, gains[0], r, d, w, v, x0, xhat0, model, N, d_frame,
                                    Np, extend)
+    if Np:
+        gains = [shared_gains(plant, g, Np) for g in designs]
     # D R tasks are counted in the core's long.
     R = as_int(realisations, "realisations", 1, INT64_MAX // len(gains))
     if threads is None:

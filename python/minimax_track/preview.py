@@ -25,8 +25,9 @@ from .errors import InputError
 #: ``||T^j||`` below this relative to the largest power: the preview's reach.
 REACH_TOL = float(_core.PREVIEW_REACH_TOL)
 
-#: Longest preview window accepted (the window is held in memory, 2 (Np+1) r doubles).
-MAX_PREVIEW = 10**7
+#: Longest preview accepted: the gains take m r Np doubles (128 MB for the quadrotor at
+#: this length), and no useful preview comes near it (the quadrotor's reach is 1237 steps).
+MAX_PREVIEW = 10**6
 
 
 def as_preview(value, name="preview"):

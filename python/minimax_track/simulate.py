@@ -156,9 +156,12 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
         or a reference too short for the preview window (naming both lengths).
     """
     Np = as_preview(preview)
-    gains = shared_gains(plant, design, Np)
-    kwargs, r_arr = prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame,
-                                   Np, extend)
+    # The inputs are checked before the preview gains are built (O(Np) work).
+    gains = shared_gains(plant, design)
+    kwargs, r_arr = prepare_inputs(plant, gains, r, d, w, v, x0, xhat0, model, N, d_frame, Np,
+                                   extend)
+    if Np:
+        gains = shared_gains(plant, design, Np)
     if out is not None:
         if not isinstance(out, SimulationResult):
             raise InputError(f"out must be a SimulationResult, got {type(out).__name__}")

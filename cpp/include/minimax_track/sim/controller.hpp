@@ -86,10 +86,11 @@ class Controller {
 
   /// One sample: measurement y (p), references r_k (r) and r_{k+1} (r); writes the input
   /// ut (size m, must be presized) and advances the state. Sizes are checked (cheap), so a
-  /// wrong size throws kShape instead of corrupting memory.
+  /// wrong size throws kShape instead of corrupting memory. Without preview only (Np >= 1
+  /// throws kInvalidOption: use step_ahead or step_window).
   void step(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut);
 
-  /// As step(), for callers that have already checked the sizes.
+  /// As step(), for callers that have already checked the sizes (Np = 0: not checked).
   void step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next, Vec& ut);
 
   /// Np = gains().preview().
