@@ -142,7 +142,7 @@ def test_runtime_controller_and_simulate_agree_exactly(loop):
     r = sinusoid(N + Np, plant.r)
     sim = simulate(plant, D, r, d=rng.standard_normal((N, plant.nd)),
                    v=0.1 * rng.standard_normal((N, plant.nv)), preview=Np, record_signals=True)
-    ring, whole = Controller(plant, D, preview=Np), Controller(plant, D, preview=Np)
+    ring, whole = D.controller(preview=Np), Controller(plant, D, preview=Np)  # both ways
     ring.prime(r[1:Np + 1])
     u_ring = np.array([ring.step_ahead(sim.y[k], r[k + 1 + Np]) for k in range(N)])
     u_whole = np.array([whole.step_window(sim.y[k], r[k + 1:k + 2 + Np]) for k in range(N)])
@@ -271,3 +271,9 @@ def test_quadrotor_preview_lowers_its_cost_on_a_sinusoid():
     cost = np.array(cost)
     assert np.all(np.diff(cost) < 0), cost  # measured 167, 108, 57, 49
     assert cost[-1] < 0.5 * cost[0], cost
+
+
+def test_design_methods_are_the_module_functions(loop):
+    plant, D = loop
+    a, b = D.preview_gains(7), preview_gains(D, 7)
+    assert np.array_equal(a.Kp, b.Kp) and a.reach == b.reach == D.preview_reach

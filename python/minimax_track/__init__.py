@@ -35,6 +35,7 @@ from .metrics import Metrics, tracking_metrics  # noqa: E402
 from .monte_carlo import MonteCarloResult, monte_carlo  # noqa: E402
 from .norms import hinf_norm, sigma_max_response  # noqa: E402
 from .place import place  # noqa: E402
+from .preview import PreviewGains, preview_gains, preview_reach  # noqa: E402
 from .plant import Plant  # noqa: E402
 from .riccati import dare, dlqe, dlqe_filter, dlqr, solve_dare  # noqa: E402
 from .signals import EarthFrame, GaussianNoise, UniformNoise, realisation_seed  # noqa: E402
@@ -53,6 +54,8 @@ __all__ = [
     "simulate", "SimulationResult", "monte_carlo", "MonteCarloResult",
     "tracking_metrics", "Metrics", "release_buffers", "buffer_pool_bytes",
     "closed_loop_statespace",
+    # preview tracking: the optimal law when the reference is known ahead (ERRATA E9)
+    "preview_gains", "preview_reach", "PreviewGains",
     # analysis: the H-infinity norm and singular-value response of a discrete-time system;
     # the guarantees of a design (the real loop's norms, the worst-case disturbance)
     "hinf_norm", "sigma_max_response", "loop_norms", "LoopNorms", "worst_case_disturbance",

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_matrix
-from . import bounds, worst_case
+from . import bounds, preview, worst_case
 from .controller import Controller
 from .errors import InputError
 
@@ -122,11 +122,24 @@ class Design:
         """Spectral radius of the real estimation-error dynamics (ERRATA E8)."""
         return self.report["estimator_radius"]["value"]
 
-    def controller(self):
+    def controller(self, preview=0):
         """The runtime controller (C++) of this design, holding the estimator state: the
         one way to get a controller for a Design (``Controller(plant, stand_in)`` takes any
-        object with the gains)."""
-        return Controller(self.plant, self)
+        object with the gains). With ``preview=Np`` its step takes the window
+        ``r_{k+1..k+1+Np}`` (ERRATA E9; :func:`minimax_track.preview.preview_gains`)."""
+        return Controller(self.plant, self, preview=preview)
+
+    def preview_gains(self, Np):
+        """The preview law's gains for a window of ``Np`` future references: ``Kp`` (Np, m, r),
+        the ramp tail's ``Ka``, ``Kb`` and the reach. See
+        :func:`minimax_track.preview.preview_gains`."""
+        return preview.preview_gains(self, Np)
+
+    @property
+    def preview_reach(self):
+        """The preview length beyond which more preview cannot help: the j at which
+        ``||T^j||`` falls below 1e-6 of its largest power (``T = phi' M2``, ERRATA E9)."""
+        return preview.preview_reach(self)
 
     def finite_horizon(self, r, r_inf=None):
         """Finite-horizon minimax tracker for a reference known over N steps (ERRATA E4).
