@@ -53,13 +53,13 @@ Mat invariant_subspace(const Mat& A, const Eigen::ComplexSchur<CMat>& schur, dou
   M << U.leftCols(k).real(), U.leftCols(k).imag();
   Eigen::JacobiSVD<Mat> svd(M, Eigen::ComputeThinU);
   Mat Q = svd.matrixU().leftCols(k);
-  const double res = (A * Q - Q * (Q.transpose() * A * Q)).norm();
-  if (!(res <= kInvariance * std::max(1.0, A.norm())))
+  const double res = (A * Q - Q * (Q.transpose() * A * Q)).stableNorm();
+  if (!(res <= kInvariance * std::max(1.0, A.stableNorm())))
     throw Error(ErrorCode::kNotVerified,
                 std::string("split_at_circle: the ") + (outer ? "outer" : "stable") +
                     " invariant subspace (" + std::to_string(k) + " modes) fails its "
                     "invariance check: ||A Q - Q Q'AQ|| = " + fmt(res) + " (||A|| = " +
-                    fmt(A.norm()) + ")");
+                    fmt(A.stableNorm()) + ")");
   return Q;
 }
 
@@ -99,8 +99,8 @@ CircleSplit split_at_circle(const Mat& A0, const Mat& B0, const Mat& C0, double 
   s.Bs = SB.bottomRows(n - no);
   s.Cs = C * Qs;
   // Which channels of the outer part are nonzero: its first no Markov parameters.
-  const Vec cn = C.rowwise().norm(), bn = B.colwise().norm().transpose();  // balanced
-  const double grow = std::max(1.0, s.To.norm());
+  const Vec cn = C.rowwise().stableNorm(), bn = B.colwise().stableNorm().transpose();  // balanced
+  const double grow = std::max(1.0, s.To.stableNorm());
   Mat X = s.Bo;
   double scale = rtol;
   for (long k = 0; k < no; ++k, scale *= grow) {

@@ -5,7 +5,7 @@
 #include <complex>
 #include <limits>
 
-#include "minimax_track/analysis/observed_part.hpp"
+#include "minimax_track/analysis/circle_split.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/modes.hpp"
@@ -99,24 +99,20 @@ std::vector<double> sweep_frequencies(const CVec& poles, double w_peak) {
   return w;
 }
 
-// Refuses a mode on or outside the circle that the input reaches and the output observes.
-void check_stable_part(const ObservedPart& part, const HinfOptions& opt, long removed) {
-  if (part.A.rows() == 0) return;  // nothing seen (Eigen's EigenSolver needs n > 0)
-  Eigen::EigenSolver<Mat> es(part.A, true);
-  std::vector<Mode> bad;
-  for (long i = 0; i < part.A.rows(); ++i) {
-    const std::complex<double> lambda = es.eigenvalues()(i);
-    if (std::abs(lambda) < 1.0 - opt.tol.circle || lambda.imag() < 0.0) continue;
-    const Eigen::VectorXcd v = part.V.cast<std::complex<double>>() * es.eigenvectors().col(i);
-    bad.push_back({lambda, v.cwiseAbs() / v.norm()});
-  }
-  if (bad.empty()) return;
-  throw Error(ErrorCode::kAssumption,
-              "hinf_norm needs a stable system: " + describe_modes(bad, opt.state_names) +
-                  " is on or outside the unit circle (|lambda| >= 1 - " + fmt(opt.tol.circle) +
-                  ") and is reached by the input and seen by the output, so the norm is "
-                  "infinite (" + std::to_string(removed) +
-                  " unreachable or unobserved states were removed first)");
+// Refuses a mode on or outside the circle that the transfer function sees: the first
+// channel (i, j) whose outer part does not vanish names its modes.
+void check_outer_part(const CircleSplit& split, const HinfOptions& opt) {
+  for (long j = 0; j < split.seen.cols(); ++j)
+    for (long i = 0; i < split.seen.rows(); ++i) {
+      if (split.seen(i, j) == 0) continue;
+      throw Error(ErrorCode::kAssumption,
+                  "hinf_norm needs a stable system: " +
+                      describe_seen_modes(split, i, j, opt.rank_tol, opt.state_names) +
+                      " is on or outside the unit circle (|lambda| >= 1 - " +
+                      fmt(opt.tol.circle) + ") and is reached by input " + std::to_string(j) +
+                      " and seen by output " + std::to_string(i) +
+                      ", so the norm is infinite");
+    }
 }
 
 }  // namespace
@@ -139,14 +135,15 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
 
   HinfNorm out;
   // Unit-circle and unstable modes are allowed only where the transfer function does not
-  // see them: then the norm is that of the reachable and observed part.
-  ObservedPart part{A0, B0, C0, Mat::Identity(n, n)};
+  // see them: then the norm is that of the stable part (the split by invariant subspaces,
+  // not reachability staircases, whose rank decisions fail on badly scaled loops).
+  Mat A = A0, B = B0, C = C0;
   if (n > 0 && spectral_radius(A0) >= 1.0 - opt.tol.circle) {
-    part = observed_part(A0, B0, C0, opt.rank_tol);
-    out.removed_modes = int(n - part.A.rows());
-    check_stable_part(part, opt, out.removed_modes);
+    CircleSplit split = split_at_circle(A0, B0, C0, opt.tol.circle, opt.rank_tol);
+    check_outer_part(split, opt);
+    out.removed_modes = int(split.To.rows());
+    A = std::move(split.Ts), B = std::move(split.Bs), C = std::move(split.Cs);
   }
-  const Mat &A = part.A, &B = part.B, &C = part.C;
   const FrequencyResponse G(A, B, C, D);
   const CVec poles = G.poles();
 

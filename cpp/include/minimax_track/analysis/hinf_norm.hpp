@@ -22,8 +22,8 @@ namespace mt {
 struct HinfOptions {
   double rtol = 1e-8;   ///< relative accuracy of the norm, in [1e-14, 1e-2]
   int max_iter = 60;    ///< level-set iterations before Error(kNoConvergence), in [1, 1000]
-  /// Relative rank tolerance of the staircases that remove unreachable and unobserved modes
-  /// on or outside the unit circle.
+  /// Relative threshold below which a channel's part on or outside the unit circle counts
+  /// as vanishing (its Markov parameters are rounding; analysis/circle_split.hpp).
   double rank_tol = 1e-8;
   std::vector<std::string> state_names;  ///< for messages (x<i> where absent)
   Tolerances tol;  ///< tol.circle: |lambda| >= 1 - tol.circle counts as on or outside the circle
@@ -41,13 +41,14 @@ struct HinfNorm {
   int iterations = 0;           ///< level-set iterations (pencil eigenvalue problems)
   double sweep_max = 0.0;       ///< largest sigma_max on the verification sweep
   int sweep_points = 0;
-  int removed_modes = 0;        ///< states removed as unreachable or unobserved
+  int removed_modes = 0;        ///< modes on or outside the circle, unseen and removed
 };
 
 /// ||G||_inf of the system (A, B, C, D). Preconditions (checked, Error naming the value):
 /// shapes A n x n, B n x m, C p x n, D p x m; finite; every mode of A with
-/// |lambda| >= 1 - tol.circle unreachable from B or unobserved by C (those are removed by
-/// staircases first); else Error(kAssumption) names the mode and the states it lives on.
+/// |lambda| >= 1 - tol.circle unreachable from B or unobserved by C (split off by their
+/// invariant subspace first, split_at_circle); else Error(kAssumption) names the mode and the
+/// states it lives on.
 /// n = 0 gives sigma_max(D). Never hangs: the iteration is capped (kNoConvergence), polls
 /// check_cancelled(), and a sweep that finds a larger value than the result restarts the
 /// iteration from it once before Error(kNotVerified).
