@@ -168,3 +168,30 @@ def test_figure_written(result, tmp_path):
     with open(path, "rb") as fh:
         data = fh.read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
+
+
+def test_each_design_meets_its_own_worst_sinusoid(result):
+    # The simulated steady rms gain under the design's own worst sinusoid is its Hinf norm:
+    # 4800 steps, whole periods of the second half; measured within 6e-6, 1e-4 allows for
+    # the transient of a lightly damped loop.
+    for row in result.rows.values():
+        assert gq.own_worst_sinusoid(row) == pytest.approx(row.hinf_d_e, rel=1e-4)
+
+
+def test_peak_error_bound_holds_for_winds_within_the_bounds(result):
+    # Random winds in the box of peak_error_bound (|d_i| <= ||d_E||, |w_i| <= sqrt(3) 0.02),
+    # constant and switching, on the real loop from (d, w) to e: never above the bound.
+    rng = np.random.default_rng(0)
+    for row in result.rows.values():
+        plant = row.controller.plant
+        bound = gq.peak_error_bound(row) / gq._TO_TABLE_UNITS
+        assert np.all(np.isfinite(bound))
+        (A, Bd, C, Dd), (_, Bw, _, Dw) = (gq.input_group(row.loop, plant, g) for g in "dw")
+        B, D = np.hstack([Bd, Bw]), np.hstack([Dd, Dw])
+        size = np.r_[np.full(plant.nd, np.linalg.norm(qs.D_EARTH)),
+                     np.full(plant.nd, np.sqrt(3) * qs.WIND_BOUND)]
+        for hold in (1, 50, 4000):
+            q = size * np.sign(rng.uniform(-1, 1, (4000 // hold + 1, B.shape[1])))
+            q = np.repeat(q, hold, axis=0)[:4000]
+            e = np.asarray(mt._core.lti_response(A, B, C, D, q))
+            assert np.all(np.abs(e).max(axis=0) <= bound * (1 + 1e-9))

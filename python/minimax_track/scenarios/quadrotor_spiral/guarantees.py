@@ -28,12 +28,13 @@ import numpy as np
 from ... import _core
 from ...errors import InputError, NumericalError
 from ...loop_statespace import LOOP_INPUTS, loop_channels
-from ...norms import hinf_norm
+from ...bounds import peak_gain
+from ...norms import hinf_norm, hinf_norm_result
 from .flight import run
 from .lqg_servo import (INTEGRATOR_TIME, design_lqg_servo, fly_servo, integrator_augmented,
                         servo_loop)
 from .metrics import scenario_metrics
-from .problem import design_quadrotor
+from .problem import D_EARTH, WIND_BOUND, design_quadrotor
 
 #: Gamma at which the LQ tracker (gamma -> inf) is designed.
 LQ_GAMMA = 1e6
@@ -310,12 +311,70 @@ def _hinf_cell(row, g):
     return f"{row.hinf_d_e:.4f} @ {row.hinf_d_e_hz:.3g} Hz"
 
 
+#: Tracked outputs in the units of the flight table: e (SI) times these (cm/s, cm/s, deg, cm).
+_TO_TABLE_UNITS = np.array([100.0, 100.0, 180.0 / np.pi, 100.0])
+
+#: Steps of the worst-sinusoid simulation (60 s) and the steady window (its second half).
+WORST_STEPS = 4800
+
+
+def _cached(row, key, compute):
+    if key not in row.__dict__:
+        row.__dict__[key] = compute()
+    return row.__dict__[key]
+
+
+def peak_error_bound(row, wind_scale=1.0):
+    """Guaranteed max ``|e_i|`` (table units) over every wind with the scenario's bounds: the
+    deterministic part ``|d_i| <= ||D_EARTH||`` and the stochastic part
+    ``|w_i| <= sqrt(3) WIND_BOUND wind_scale`` per body component (any rotation of the
+    earth-frame vectors), from the exact l1 gains of the real loop (:func:`bounds.peak_gain`);
+    inf where a channel is unbounded."""
+    plant = row.controller.plant
+    (A, Bd, C, Dd), (_, Bw, _, Dw) = (input_group(row.loop, plant, g) for g in ("d", "w"))
+    gains = peak_gain((A, np.hstack([Bd, Bw]), C, np.hstack([Dd, Dw]))).upper
+    size = np.r_[np.full(plant.nd, np.linalg.norm(D_EARTH)),
+                 np.full(plant.nd, np.sqrt(3.0) * WIND_BOUND * wind_scale)]
+    with np.errstate(invalid="ignore"):
+        return (gains @ size) * _TO_TABLE_UNITS
+
+
+def own_worst_sinusoid(row, n_steps=WORST_STEPS):
+    """The design's own worst sinusoidal disturbance ``d`` (unit rms, at the peak of its
+    ``d -> e`` norm, worst input direction) simulated on its real loop: the steady-state rms
+    gain ``rms(e) / rms(d)`` over the whole periods of the second half, which must meet the
+    norm (to the window's accuracy). NaN when the channel is unbounded."""
+    if row.hinf_d_e_note:
+        return float("nan")
+    A, B, C, D = input_group(row.loop, row.controller.plant, "d")
+    res = hinf_norm_result((A, B, C, D))[0]
+    u = np.asarray(res.input_direction, dtype=complex)
+    u = u * np.exp(-0.5j * np.angle(u @ u))
+    d = np.real(np.exp(1j * res.peak_frequency * np.arange(n_steps))[:, None] * u[None, :])
+    e = np.asarray(_core.lti_response(A, B, C, D, d))
+    # The last whole number of periods within the second half: a window of whole periods
+    # keeps the rms ratio free of a partial period's bias.
+    w = res.peak_frequency
+    periods = np.floor((n_steps // 2) * w / (2 * np.pi)) if w > 0 else 0
+    length = int(round(periods * 2 * np.pi / w)) if periods > 0 else n_steps // 2
+    tail = slice(n_steps - length, n_steps)
+    return float(np.sqrt(np.mean(np.sum(e[tail] ** 2, 1)) / np.mean(np.sum(d[tail] ** 2, 1))))
+
+
+def _bound_cell(row, g):
+    b = _cached(row, "_peak_bound", lambda: peak_error_bound(row, g.settings["wind_scale"]))
+    return " ".join("inf" if not np.isfinite(x) else f"{x:.2f}" for x in b)
+
+
 #: The columns of the guarantees table, in order (append a :class:`Column` to extend it).
 GUARANTEE_COLUMNS = [
     Column("gamma", 8, lambda row, g: _num(row.gamma, "{:.4g}")),
     Column("l2 gain: game (du)", 20, lambda row, g: _num(row.l2_gain)),
     Column("l2 gain: all of u", 19, lambda row, g: _num(row.l2_gain_total)),
     Column("Hinf d -> e, real loop", 25, _hinf_cell),
+    Column("own worst d: sim gain", 23,
+           lambda row, g: _num(_cached(row, "_worst", lambda: own_worst_sinusoid(row)))),
+    Column("max |e| bound, any wind (u v psi Z)", 38, _bound_cell),
 ]
 
 
@@ -338,7 +397,13 @@ _NOTES = """\
   l2 gain: all of u: the same channels with the whole input u weighed (the game does not
     weigh K1 x, so minimax is not optimal in this one).
   Hinf d -> e: the real closed loop (plant, Kalman filter on [x; d], law) from the
-    disturbance d (m/s^2) to e = Cr x - r (SI units), at its peak frequency."""
+    disturbance d (m/s^2) to e = Cr x - r (SI units), at its peak frequency.
+  own worst d: each design's own worst sinusoid d (peak frequency, worst direction of its
+    d -> e norm) simulated on its real loop for 60 s: rms(e) / rms(d) over the whole periods
+    of the second half (it meets the Hinf column to the window's accuracy: attained).
+  max |e| bound: the guaranteed maximum tracking error (cm/s, cm/s, deg, cm) for every wind
+    with |d_i| <= ||d_E|| and |w_i| <= sqrt(3) 0.02 wind_scale per body component: the exact
+    l1 norms of the real loop's impulse responses (peak-to-peak gains, Theorem 1 as numbers)."""
 
 
 def guarantees_table(g):
