@@ -90,7 +90,9 @@ CircleSplit split_at_circle(const Mat& A0, const Mat& B0, const Mat& C0, double 
     throw Error(ErrorCode::kBreakdown,
                 "split_at_circle: the modes on or outside the circle and the stable ones "
                 "span nearly the same subspace (condition " + fmt(cond) + ")");
-  const Mat SB = n ? Mat(S.partialPivLu().solve(B)) : Mat(0, m);
+  // No solve with an empty right-hand side (UBSan: Eigen's triangular solve binds a null
+  // reference when m = 0).
+  const Mat SB = (n > 0 && m > 0) ? Mat(S.partialPivLu().solve(B)) : Mat::Zero(n, m);
   s.Qo = dsc.asDiagonal() * Qo;
   s.To = Qo.transpose() * A * Qo;
   s.Bo = SB.topRows(no);

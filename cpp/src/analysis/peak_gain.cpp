@@ -28,6 +28,10 @@ class TailBound {
     for (const DecayBound& g : grid) {
       Eigen::LLT<Mat> llt(g.W);  // W > 0 was verified
       Lt_.push_back(llt.matrixU());
+      if (C.rows() == 0) {  // no outputs: no solve with an empty right-hand side (UBSan)
+        cw_.push_back(Vec(0));
+        continue;
+      }
       cw_.push_back(llt.matrixL().solve(C.transpose()).colwise().norm().transpose() / (1.0 - g.R));
     }
   }
