@@ -220,7 +220,7 @@ def _channel(design, loop):
     return (A, B, C, np.zeros((C.shape[0], B.shape[1]))), unweight
 
 
-def _sinusoid(direction, frequency, n_steps):
+def sinusoid(direction, frequency, n_steps):
     """``Re(u e^{j w k})``, k < n_steps, (n_steps, m), with the phase of u chosen so that
     ``u' u`` is real and positive (then ``||Re u|| = 1`` at w = 0 or pi, where u is real)."""
     u = np.asarray(direction, dtype=complex)
@@ -292,7 +292,7 @@ def worst_case_disturbance(design, n_steps, *, loop="state_feedback", kind="sinu
             raise InputError(f"{name} must be one of {known}, got {value!r}")
     system, unweight = _channel(design, loop)
     res, _ = hinf_norm_result(system, rtol=rtol)
-    start = _sinusoid(res.input_direction, res.peak_frequency, n_steps)
+    start = sinusoid(res.input_direction, res.peak_frequency, n_steps)
     if kind == "sinusoid":
         channel_input, gain, matvecs = amplitude * start, res.norm, 0
     else:

@@ -30,6 +30,7 @@ from ...errors import InputError, NumericalError
 from ...loop_statespace import LOOP_INPUTS, loop_channels
 from ...bounds import peak_gain
 from ...norms import hinf_norm, hinf_norm_result
+from ...worst_case import sinusoid
 from .flight import run
 from .lqg_servo import (INTEGRATOR_TIME, design_lqg_servo, fly_servo, integrator_augmented,
                         servo_loop)
@@ -348,9 +349,7 @@ def own_worst_sinusoid(row, n_steps=WORST_STEPS):
         return float("nan")
     A, B, C, D = input_group(row.loop, row.controller.plant, "d")
     res = hinf_norm_result((A, B, C, D))[0]
-    u = np.asarray(res.input_direction, dtype=complex)
-    u = u * np.exp(-0.5j * np.angle(u @ u))
-    d = np.real(np.exp(1j * res.peak_frequency * np.arange(n_steps))[:, None] * u[None, :])
+    d = sinusoid(res.input_direction, res.peak_frequency, n_steps)
     e = np.asarray(_core.lti_response(A, B, C, D, d))
     # The last whole number of periods within the second half: a window of whole periods
     # keeps the rms ratio free of a partial period's bias.
