@@ -13,7 +13,7 @@ import pytest
 from minimax_track import cli
 
 PNGS = ("quadrotor_references.png", "quadrotor_errors.png", "quadrotor_trajectory.png",
-        "quadrotor_estimators.png", "quadrotor_guarantees.png")
+        "quadrotor_estimators.png", "quadrotor_guarantees.png", "quadrotor_preview.png")
 
 
 def _check_results(out, runs):
@@ -33,6 +33,13 @@ def _check_results(out, runs):
     with open(os.path.join(out, "quadrotor_guarantees.txt")) as fh:
         text = fh.read()
     assert "What minimax buys" in text and "LQG servo" in text
+    with open(os.path.join(out, "quadrotor_preview.txt")) as fh:
+        assert "(reach)" in fh.read()
+    with open(os.path.join(out, "quadrotor_preview.csv")) as fh:
+        rows = list(csv.DictReader(fh))
+    assert {int(r["Np"]) for r in rows} >= {0, 10, 40, 160}
+    assert {r["case"] for r in rows} >= {"linear, no noise", "linear+w"}
+    assert res["preview"]["rows"] and set(res["preview"]["reach"]) == {"minimax", "2 gamma"}
 
 
 def test_quadrotor_no_plots(tmp_path, capsys):
@@ -62,8 +69,9 @@ def test_quadrotor_with_plots(tmp_path):
 def test_quadrotor_no_guarantees(tmp_path):
     out = str(tmp_path / "res")
     assert cli.main(["quadrotor", "--out", out, "--duration", "1", "--no-plots", "--quiet",
-                     "--no-nonlinear", "--no-variants", "--no-guarantees"]) == 0
+                     "--no-nonlinear", "--no-variants", "--no-guarantees", "--no-preview"]) == 0
     assert not os.path.exists(os.path.join(out, "quadrotor_guarantees.txt"))
+    assert not os.path.exists(os.path.join(out, "quadrotor_preview.txt"))
 
 
 def test_bad_arguments(capsys):

@@ -75,6 +75,17 @@ def cmd_quadrotor(args):
         guar_table = guarantees_table(guar)
         print("\n" + guar_table, flush=True)
         comp.settings["timing"]["guarantees"] = time.perf_counter() - tg
+    prev = None
+    if not args.no_preview:
+        say("what preview buys: the figure-eight with climb-rate steps")
+        tv = time.perf_counter()
+        from .scenarios.quadrotor_preview import CASES, compare_preview, preview_table
+        cases = tuple(c for c, (nonlinear, _, _) in CASES.items() if args.nonlinear or not nonlinear)
+        prev = compare_preview(duration=args.duration, seed=args.seed,
+                               wind_scale=args.wind_scale, cases=cases, progress=say)
+        prev_table = preview_table(prev)
+        print("\n" + prev_table, flush=True)
+        comp.settings["timing"]["preview"] = time.perf_counter() - tv
     written = []
     txt = os.path.join(args.out, "quadrotor_table.txt")
     with open(txt, "w") as fh:
@@ -85,6 +96,13 @@ def cmd_quadrotor(args):
         with open(gtxt, "w") as fh:
             fh.write(guar_table + "\n")
         written.append(gtxt)
+    if prev is not None:
+        ptxt = os.path.join(args.out, "quadrotor_preview.txt")
+        with open(ptxt, "w") as fh:
+            fh.write(prev_table + "\n")
+        pcsv = os.path.join(args.out, "quadrotor_preview.csv")
+        _write_csv(prev.rows, pcsv)
+        written += [ptxt, pcsv]
     rows = comp.rows()
     csv_path = os.path.join(args.out, "quadrotor_runs.csv")
     _write_csv(rows, csv_path)
@@ -93,12 +111,15 @@ def cmd_quadrotor(args):
         say("plotting")
         from .scenarios.plots import save_figures
         tp = time.perf_counter()
-        written += save_figures(comp, args.out, guarantees=guar)
+        written += save_figures(comp, args.out, guarantees=guar, preview=prev)
         comp.settings["timing"]["plots"] = time.perf_counter() - tp
     comp.settings["timing"]["total"] = time.perf_counter() - t0
     json_path = os.path.join(args.out, "quadrotor_results.json")
+    results = comp.to_dict()
+    if prev is not None:
+        results["preview"] = prev.to_dict()
     with open(json_path, "w") as fh:
-        json.dump(_clean(comp.to_dict()), fh, indent=2, default=_json_default)
+        json.dump(_clean(results), fh, indent=2, default=_json_default)
     written.append(json_path)
     for path in written:
         say(f"wrote {path}")
@@ -134,7 +155,8 @@ def build_parser():
                     "ascending spiral on the linear and the nonlinear model without and with "
                     "stochastic wind, compare the estimator variants, print the table beside the "
                     "paper's numbers, compare with the LQ tracker and an LQG servo (what minimax "
-                    "buys) and write figures (PNG), the tables, a CSV and a JSON to --out.")
+                    "buys), fly a figure-eight with preview (what preview buys) and write "
+                    "figures (PNG), the tables, CSVs and a JSON to --out.")
     q.add_argument("--out", default="results", metavar="DIR",
                    help="output directory (default: results)")
     q.add_argument("--duration", type=float, default=60.0, metavar="S",
@@ -150,6 +172,8 @@ def build_parser():
     q.add_argument("--no-guarantees", action="store_true",
                    help="skip the comparison with the LQ tracker and the LQG servo (issue 11; "
                         "it imports python-control, about 1 s)")
+    q.add_argument("--no-preview", action="store_true",
+                   help="skip the figure-eight flown with preview (issue 12; about 1 s)")
     q.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     q.set_defaults(func=cmd_quadrotor)
 

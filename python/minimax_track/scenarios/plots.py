@@ -8,6 +8,8 @@ importing this module changes no global backend).
 * :func:`plot_estimators` — beyond the paper: the velocity errors of the estimator variants.
 * :func:`plot_guarantees` — what minimax buys (issue 11): sigma_max of the disturbance
   responses of the minimax design, the LQ tracker and the LQG servo, with gamma.
+* :func:`plot_preview` — what preview buys (issue 12): the figure-eight's tracking errors
+  and input increments for several preview lengths.
 
 Every function takes a :class:`~minimax_track.scenarios.quadrotor_spiral.Comparison` (or,
 :func:`plot_guarantees`, a :class:`~.quadrotor_spiral.guarantees.Guarantees`) and a path,
@@ -250,9 +252,52 @@ def plot_guarantees(g, path, points=400):
     return _save(fig, path)
 
 
-def save_figures(comp, out_dir, prefix="quadrotor_", guarantees=None):
+def plot_preview(pc, path, design="minimax", cases=("linear, no noise", "nonlinear+w"),
+                 lengths=(0, 40, 160, "reach")):
+    """The figure-eight flown by ``design`` of a
+    :class:`~.quadrotor_preview.PreviewComparison` with the given preview lengths: a column
+    per case, rows the four tracking errors and the input increment ``|u_{k+1} - u_k|``."""
+    from .quadrotor_spiral.metrics import TRACKED
+
+    reach = pc.reach[design]
+    lengths = [reach if n == "reach" else int(n) for n in lengths]
+    cases = [c for c in cases if (design, c, lengths[0]) in pc.results]
+    fig = _figure(5.6 * len(cases), 11)
+    axes = fig.subplots(len(TRACKED) + 1, len(cases), sharex=True, squeeze=False)
+    colours = dict(zip(lengths, ("tab:red", "tab:orange", "tab:green", "tab:blue")))
+    for c, case in enumerate(cases):
+        for Np in lengths:
+            res = pc.results.get((design, case, Np))
+            if res is None:
+                continue
+            lab = f"Np = {Np}" + (" (reach)" if Np == reach else " (the paper's law)" if Np == 0
+                                  else f" ({Np * pc.settings['Ts']:g} s)")
+            style = dict(color=colours[Np], lw=0.9, label=lab)
+            for j, (name, unit, scale) in enumerate(TRACKED):
+                axes[j, c].plot(res.t, scale * res.e[:, j], **style)
+                axes[j, c].set_ylabel(f"{name} error ({unit})")
+            du = np.linalg.norm(np.diff(res.u, axis=0), axis=1)
+            axes[-1, c].semilogy(res.t[1:-1], np.maximum(du, 1e-12), **style)
+        axes[0, c].set_title(case, fontsize=10)
+        axes[-1, c].set_ylabel("|u_k+1 - u_k|")
+        axes[-1, c].set_xlabel("time (s)")
+        for ax in axes[:, c]:
+            ax.grid(alpha=0.3)
+    _legend(fig, axes)
+    gamma = pc.designs[design].gamma
+    fig.suptitle("Preview on the figure-eight with climb-rate steps: the paper's law (Np = 0) "
+                 f"against the reference known Np steps ahead\ndesign {design!r}, "
+                 f"gamma = {gamma:.4f}; the climb rate steps at "
+                 + ", ".join(f"{c[0]:g}" for c in pc.settings["climb_rates"]) + " s",
+                 fontsize=10)
+    return _save(fig, path)
+
+
+def save_figures(comp, out_dir, prefix="quadrotor_", guarantees=None, preview=None):
     """All figures into ``out_dir`` (:func:`plot_guarantees` too when ``guarantees``, a
-    :class:`~.quadrotor_spiral.guarantees.Guarantees`, is given); returns the paths written."""
+    :class:`~.quadrotor_spiral.guarantees.Guarantees`, is given, :func:`plot_preview` when
+    ``preview``, a :class:`~.quadrotor_preview.PreviewComparison`, is); returns the paths
+    written."""
     import os
     os.makedirs(out_dir, exist_ok=True)
     paths = [plot_references(comp, os.path.join(out_dir, prefix + "references.png")),
@@ -262,4 +307,6 @@ def save_figures(comp, out_dir, prefix="quadrotor_", guarantees=None):
         paths.append(plot_estimators(comp, os.path.join(out_dir, prefix + "estimators.png")))
     if guarantees is not None:
         paths.append(plot_guarantees(guarantees, os.path.join(out_dir, prefix + "guarantees.png")))
+    if preview is not None:
+        paths.append(plot_preview(preview, os.path.join(out_dir, prefix + "preview.png")))
     return paths

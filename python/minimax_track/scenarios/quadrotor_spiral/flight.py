@@ -17,7 +17,7 @@ def _nonlinear_model(params_items, Ts):
     return quadrotor_nonlinear(Ts, **dict(params_items))
 
 def run(design, *, duration=60.0, wind=True, wind_scale=1.0, nonlinear=False, seed=0,
-        sensor_noise=True, reference=None, record_signals=False):
+        sensor_noise=True, reference=None, record_signals=False, preview=0):
     """Fly the spiral with ``design`` (closed loop, 4800 steps for 60 s, about 10 ms).
 
     Parameters
@@ -40,7 +40,11 @@ def run(design, *, duration=60.0, wind=True, wind_scale=1.0, nonlinear=False, se
     sensor_noise : bool
         Add the measurement noise ``V v``, ``v ~ N(0, I14)``.
     reference : (N+1, 4) array_like, optional
-        Default :func:`spiral_reference` ``(duration, plant.dt)``.
+        Default :func:`spiral_reference` ``(duration, plant.dt)``. With ``preview=Np``,
+        ``N+1+Np`` rows (the planned path runs ``Np`` steps past the flight's end).
+    preview : int
+        Steps of preview (:mod:`minimax_track.preview`; default 0, the paper's law). The
+        default spiral is continued as the ramp it is.
     record_signals : bool
         Passed to :func:`minimax_track.simulate.simulate`.
 
@@ -63,9 +67,12 @@ def run(design, *, duration=60.0, wind=True, wind_scale=1.0, nonlinear=False, se
     else:
         model = None
         frame = EarthFrame(psi=IDX["psi"])
+    extend = "ramp" if reference is None and preview else None
     res = simulate(plant, design, r, d=np.asarray(D_EARTH), w=w, v=v, model=model,
-                   d_frame=frame, seed=seed, record_signals=record_signals)
+                   d_frame=frame, seed=seed, record_signals=record_signals, preview=preview,
+                   extend=extend)
     res.scenario = dict(nonlinear=bool(nonlinear), wind=bool(wind), wind_scale=float(wind_scale),
                         seed=int(seed), sensor_noise=bool(sensor_noise),
-                        duration=float((r.shape[0] - 1) * dt), dt=dt, d_earth=list(D_EARTH))
+                        duration=float((res.r.shape[0] - 1) * dt), dt=dt, d_earth=list(D_EARTH),
+                        preview=int(preview))
     return res

@@ -34,7 +34,7 @@ from ...worst_case import sinusoid
 from .flight import run
 from .lqg_servo import (INTEGRATOR_TIME, design_lqg_servo, fly_servo, integrator_augmented,
                         servo_loop)
-from .metrics import scenario_metrics
+from .metrics import TRACKED, scenario_metrics
 from .problem import D_EARTH, WIND_BOUND, design_quadrotor
 
 #: Gamma at which the LQ tracker (gamma -> inf) is designed.
@@ -47,8 +47,6 @@ LQ_GAIN_RTOL = 1e-6
 #: Flights of the comparison: name -> stochastic wind on (all on the linear plant).
 FLIGHTS = {"linear": False, "linear+w": True}
 
-#: Tracked outputs and the units of their metrics (the order of r; .metrics' keys).
-TRACKED = (("u", "cm/s"), ("v", "cm/s"), ("psi", "deg"), ("Z", "cm"))
 
 
 def _certificate_channel(phi, B, Bd, K, Cr, weights):
@@ -313,7 +311,7 @@ def _hinf_cell(row, g):
 
 
 #: Tracked outputs in the units of the flight table: e (SI) times these (cm/s, cm/s, deg, cm).
-_TO_TABLE_UNITS = np.array([100.0, 100.0, 180.0 / np.pi, 100.0])
+_TO_TABLE_UNITS = np.array([scale for _, _, scale in TRACKED])
 
 #: Steps of the worst-sinusoid simulation (60 s) and the steady window (its second half).
 WORST_STEPS = 4800
@@ -379,7 +377,7 @@ GUARANTEE_COLUMNS = [
 
 def _tracking_columns():
     cols = []
-    for name, unit in TRACKED:
+    for name, unit, _ in TRACKED:
         tag = f"{name}_{unit.replace('/', '_')}"
         for stat in ("rms", "max"):
             cols.append((f"{name} {stat}", f"{stat}_{tag}"))

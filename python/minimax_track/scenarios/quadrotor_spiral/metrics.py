@@ -6,10 +6,10 @@ import numpy as np
 from .geometry import reference_trajectory, spatial_trajectory
 from .problem import IDX, TS
 
-# Tracked outputs (the order of r): name, unit, scale from SI to the unit.
-_TRACK = (("u", "cm/s", 100.0), ("v", "cm/s", 100.0), ("psi", "deg", 180.0 / np.pi),
+#: Tracked outputs (the order of r): name, unit, scale from SI to the unit.
+TRACKED = (("u", "cm/s", 100.0), ("v", "cm/s", 100.0), ("psi", "deg", 180.0 / np.pi),
           ("Z", "cm", 100.0))
-_TAGS = tuple(f"{name}_{unit.replace('/', '_')}" for name, unit, _ in _TRACK)
+_TAGS = tuple(f"{name}_{unit.replace('/', '_')}" for name, unit, _ in TRACKED)
 
 #: Keys of :func:`scenario_metrics`, in its order (the columns of the tables and files).
 METRIC_NAMES = (
@@ -56,7 +56,7 @@ def scenario_metrics(result, fraction=0.5):
     e = np.asarray(result.e, dtype=float)
     out = {}
     sw = steady_window(result, fraction)
-    for j, (tag, (_, _, scale)) in enumerate(zip(_TAGS, _TRACK)):
+    for j, (tag, (_, _, scale)) in enumerate(zip(_TAGS, TRACKED)):
         ej = e[sw, j] * scale
         out[f"rms_{tag}"] = float(np.sqrt(np.mean(ej ** 2)))
         out[f"max_{tag}"] = float(np.max(np.abs(ej)))
