@@ -34,6 +34,19 @@ ClosedLoop::ClosedLoop(const PlantModel& model, const Mat& V, const ControllerGa
   yr_ = Vec::Zero(r);
   ut_ = Vec::Zero(m);
   e_ = Vec::Zero(r);
+  if (const long np = ctrl_.preview()) {
+    refs_ = Vec::Zero((kBlock + np) * r + 8);
+    refs0_ = aligned_offset(refs_.data());
+    ffb_ = Vec::Zero(kBlock * m);
+  }
+}
+
+void ClosedLoop::feedforward_block(const SimInputs& in, long k, long count) {
+  // Windows r_{j+1} .. r_{j+1+Np} of steps j = k .. k+count-1: count + Np rows from r_{k+1}.
+  const long r = in.r.cols, rows = count + ctrl_.preview();
+  double* refs = refs_.data() + refs0_;
+  std::copy(in.r.row(k + 1), in.r.row(k + 1) + rows * r, refs);
+  ctrl_.window_feedforward(refs, count, ffb_.data());
 }
 
 void ClosedLoop::run(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
@@ -85,9 +98,8 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
   if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
   else std::fill(x, x + n, 0.0);
   if (in.z0.size()) ctrl_.reset(in.z0); else ctrl_.reset();
-  // Preview: the window's first Np rows r_1..r_Np before step 0, then one row per step.
+  // Preview: the windows' feedforward a block of steps ahead (feedforward_block).
   const long np = ctrl_.preview();
-  if (np) ctrl_.prime(in.r.row(1), np, r);
   const bool rotate = in.d_frame.enabled && !in.d.empty();
   const bool w_noise = in.w_noise.active(), v_noise = in.v_noise.active();
 
@@ -114,14 +126,16 @@ void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimReco
     if (rec.x) record_row(x, n, rec.x + k * n, stream);
     score(k, track(k));
 
-    double* refs = ctrl_.references();
     if (np) {
-      copy_row(in.r.row(k + 1 + np), r, refs);
+      const long j = k % kBlock;
+      if (j == 0) feedforward_block(in, k, std::min(kBlock, N - k));
+      ctrl_.step_with_feedforward(ffb_.data() + j * m);
     } else {
+      double* refs = ctrl_.references();
       copy_row(in.r.row(k + 1), r, refs);
       copy_row(in.r.row(k), r, refs + r);
+      ctrl_.step_in_place();
     }
-    ctrl_.step_in_place();
     const double* ut = ctrl_.input();
 
     if (rec.z) record_row(ctrl_.estimate().data(), na, rec.z + k * na, stream);

@@ -241,7 +241,7 @@ void Controller::step_plain() {
 }
 
 void Controller::step_preview(bool push) {
-  const long a = g_.na(), r = g_.r(), m = g_.m(), W = np_ + 1;
+  const long r = g_.r(), W = np_ + 1;
   if (push) {  // r_{k+1+Np} replaces the oldest row r_k, in both copies
     const long slot = head_;
     head_ = head_ + 1 == W ? 0 : head_ + 1;
@@ -250,13 +250,23 @@ void Controller::step_preview(bool push) {
     double* hi = lo + W * r;
     for (long c = 0; c < r; ++c) lo[c] = hi[c] = in[c];
   }
+  Kw_.apply(window(), ff_.data());         // Kr r_{k+1} + the previewed feedforward
+  finish_preview(ff_.data());
+}
+
+void Controller::finish_preview(const double* ff) {
+  const long a = g_.na(), r = g_.r(), m = g_.m();
   double* z = s2_.data() + 2 * r;
   double* ut = z + a;
   Mz_.apply(s1_.data(), z);                // measurement update
   Kz_.apply(z, ut);                        // -Kx xhat + Kd dhat
-  Kw_.apply(window(), ff_.data());         // Kr r_{k+1} + the previewed feedforward
-  for (long i = 0; i < m; ++i) ut[i] += ff_[i];
+  for (long i = 0; i < m; ++i) ut[i] += ff[i];
   Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
+}
+
+void Controller::window_feedforward(const double* refs, long count, double* ff) const {
+  const long r = g_.r(), m = g_.m();
+  for (long j = 0; j < count; ++j) Kw_.apply(refs + j * r, ff + j * m);
 }
 
 }  // namespace mt

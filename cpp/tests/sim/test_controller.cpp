@@ -194,7 +194,7 @@ int main() {
     const mt::ControllerGains gp = mt::make_controller_gains(plant, Kx, KS2, Kr, Kd, L, Kp, Ka, Kb);
     CHECK(gp.preview() == Np && g.preview() == 0);
     mt::Controller cp(gp);
-    const long N = 40;
+    const long N = 150;  // the simulator's feedforward blocks (64 steps): two and a part
     mt::RowMat R = mt::RowMat::Random(N + 1 + Np, r);
     cp.set_state(zp0);
     Vec u(m);
@@ -208,17 +208,24 @@ int main() {
       CHECK((u - ref).norm() < 1e-13 * (1 + ref.norm()));
     }
     // Whole windows and the ring: the same bits.
-    mt::Controller ca(gp), cw(gp);
+    // And the simulator's way: every window's feedforward first, then the steps.
+    mt::Controller ca(gp), cw(gp), cf(gp);
     ca.reset(zp0);
     cw.reset(zp0);
+    cf.reset(zp0);
     ca.prime(R.row(1).data(), Np, r);
+    Vec ff_all(N * m);
+    cf.window_feedforward(R.row(1).data(), N, ff_all.data());
     Vec ua(m), uw(m);
     double diff = 0;
     for (long k = 0; k < N; ++k) {
       const Vec yk = Vec::Random(p);
       ca.step_ahead(yk, Vec(R.row(k + 1 + Np).transpose()), ua);
       cw.step_window(yk, R.row(k + 1).data(), W, r, uw);
-      diff += (ua - uw).norm() + (ca.state() - cw.state()).norm();
+      Eigen::Map<Vec>(cf.measurement(), p) = yk;
+      cf.step_with_feedforward(ff_all.data() + k * m);
+      diff += (ua - uw).norm() + (ca.state() - cw.state()).norm() +
+              (ua - Eigen::Map<const Vec>(cf.input(), m)).norm() + (ca.state() - cf.state()).norm();
     }
     CHECK(diff == 0);
     CHECK(Eigen::Map<const mt::RowMat>(ca.window(), W, r) == R.middleRows(N, W));

@@ -31,6 +31,15 @@ class ClosedLoop {
   template <bool Linear>
   void run_impl(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
                 MetricsAccumulator* metrics);
+  // Preview: the window feedforward of steps k .. k+count-1 into ffb_ (count <= kBlock).
+  void feedforward_block(const SimInputs& in, long k, long count);
+
+  // Preview: the references are known ahead, so the window's feedforward (the preview FIR,
+  // m x (Np+1) r) is computed for kBlock steps at a time, from an aligned copy of their
+  // windows, before those steps run. Its gains and windows then stay in L1 while it runs
+  // instead of competing with the plant's and filter's matrices every step (measured at
+  // Np = 160 on the quadrotor: 2.2x the plain loop per step before, see bench_simulate).
+  static constexpr long kBlock = 64;
 
   std::unique_ptr<PlantModel> model_;
   Mat V_;
@@ -41,6 +50,8 @@ class ClosedLoop {
   PackedMatrix Cr_;  // linear: Cr
   Vec q_[2];         // linear: [ut; x; dw; v] of even and odd steps
   Vec x_, xn_, dk_, wk_, dw_, vk_, sw_, sv_, y_, yr_, ut_, e_;
+  Vec refs_, ffb_;     // preview: the block's windows (from refs0_, 64-byte aligned), its ff
+  long refs0_ = 0;
 };
 
 }  // namespace mt

@@ -110,6 +110,17 @@ class Controller {
   /// yet known and zero), (Np+1) x r row-major; empty without preview.
   const double* window() const { return ring_.data() + ring0_ + head_ * g_.r(); }
 
+  /// Preview (Np >= 1), for a caller that knows the references ahead (the simulator): the
+  /// window's feedforward (m entries) of `count` consecutive windows, window j being the
+  /// Np+1 rows of r entries from refs + j r (row-major), written to ff + j m. Windows that
+  /// start on 64-byte boundaries run fastest (the held window does). Not checked.
+  void window_feedforward(const double* refs, long count, double* ff) const;
+  /// Preview (Np >= 1): one in-place sample (measurement() written) with the window's
+  /// feedforward ff (m entries, from window_feedforward) instead of the held window, which
+  /// is neither read nor advanced. ut equals step_in_place()'s with that window bit for bit:
+  /// the same products in the same order.
+  void step_with_feedforward(const double* ff) { finish_preview(ff); }
+
   // In-place stepping for the simulator's loop, without copies in and out: write y_k into
   // measurement() (p entries), r_{k+1} and r_k into references() (2r entries, r_{k+1}
   // first; with preview only r_{k+1+Np}, r entries), call step_in_place(), read ut_k from
@@ -127,6 +138,8 @@ class Controller {
   void step_plain();
   // The preview law; push: take references() as r_{k+1+Np} into the ring first.
   void step_preview(bool push);
+  // The preview step once the window's feedforward ff (m) is known.
+  void finish_preview(const double* ff);
   void need_preview(const char* what) const;
 
   ControllerGains g_;
