@@ -110,3 +110,26 @@ def test_table_and_figure(comparison, tmp_path):
     path = plot_preview(comparison, str(tmp_path / "preview.png"), cases=tuple(CASES))
     with open(path, "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_study_point_and_toml():
+    # Preview as a study axis (issue 12): the TOML's point function, one point each way.
+    import os
+
+    from minimax_track.scenarios.quadrotor_preview.study import point
+    row0 = point(0, gamma_margin=2.0, duration=5.0)
+    row40 = point(40, gamma_margin=2.0, duration=5.0)
+    assert row0["gamma"] == row40["gamma"] and row0["preview_reach"] > 160
+    assert set(METRIC_KEYS) <= set(row40)
+    assert row40["cost"] != row0["cost"]  # the axis changes the flight
+    with pytest.raises(ValueError, match="case must be one of"):
+        point(0, case="spiral")
+    pytest.importorskip("pandas")
+    from minimax_track.study import config
+    toml = os.path.join(os.path.dirname(__file__), "..", "examples", "quadrotor_preview_study.toml")
+    if not os.path.exists(toml):
+        pytest.skip("examples/ not available (installed package only)")
+    cfg = config.load(toml)
+    assert cfg.function.attr == "point"
+    points = list(cfg.space)
+    assert {p["preview"] for p in points} >= {0, 10, 40, 160, 1280}
