@@ -265,3 +265,89 @@ def test_fuzz_plant_weights_design_simulate(seed, kind, n, options, corrupt):
     res = call(mt.simulate, plant, d, r_ref, d=[0.1], seed=int(seed % 1000))
     if res is not None:
         assert np.all(np.isfinite(res.x)) and np.all(np.isfinite(res.u))
+
+
+@FUZZ
+@given(system(), st.data())
+def test_fuzz_peak_gain(sysm, data):
+    A, B = sysm
+    n = A.shape[0]
+    m = B.shape[1] if np.ndim(B) == 2 else 0
+    p = data.draw(st.integers(0, 3))
+    C, D = data.draw(matrix(p, n)), data.draw(matrix(p, m))
+    tol = data.draw(st.sampled_from([1e-9, 1e-6, 1e-3, 0.0, -1.0, np.nan, 1.0, "x"]))
+    max_steps = data.draw(st.sampled_from([None, None, 5, 10**4, 0, -3, 2.5]))
+    out = call(mt.peak_gain, (A, B, C, D), tol=tol, max_steps=max_steps)
+    event("gain" if out is not None else "refused")
+    if out is None:
+        return
+    lo, hi = np.asarray(out.lower), np.asarray(out.upper)
+    assert lo.shape == hi.shape == (p, m)
+    assert np.all(lo >= 0) and np.all(lo <= hi) and not np.any(np.isnan(hi))
+    Ar, Br, Cr, Dr = (np.asarray(M).real for M in (A, B, C, D))
+    finite = np.isfinite(hi)
+    assert np.all(hi[finite] >= np.abs(Dr)[finite] * (1 - 1e-12))  # g_ij >= |D_ij|
+    # A partial sum of |C A^k B| is a lower bound of every finite entry (20 terms; 1e-8:
+    # the core's own rounding of the same sums at these scales).
+    with np.errstate(all="ignore"):
+        term, partial = Br.copy(), np.abs(Dr).copy()
+        for _ in range(20):
+            partial = partial + np.abs(Cr @ term)
+            term = Ar @ term
+    ok = finite & np.isfinite(partial)
+    assert np.all(partial[ok] <= hi[ok] * (1 + 1e-8) + 1e-300)
+
+
+@pytest.fixture(scope="module")
+def small_design():
+    from support.designs import real_design
+    from support.plants import small_plant
+    return real_design(small_plant(seed=3))
+
+
+BOUND = st.sampled_from([0.0, 1.0, 1e-3, 1e6, -1.0, np.nan, np.inf, [1.0], "x", 1j])
+
+
+@FUZZ
+@given(st.data())
+def test_fuzz_guarantees_of_a_design(small_design, data):
+    # The guarantee methods of a Design on bad and odd arguments: a result that passes its
+    # own sanity check or a DesignError, never a crash, a hang or another exception.
+    d = small_design
+    which = data.draw(st.sampled_from(["error_bound", "loop_norms", "worst", "preview"]))
+    if which == "error_bound":
+        kw = {k: data.draw(BOUND) for k in data.draw(
+            st.sets(st.sampled_from(["r_max", "dr_max", "d_max", "w_max", "v_max"])))}
+        out = call(d.error_bound, **kw)
+        if out is not None:
+            out = np.asarray(out)
+            assert out.shape == (d.plant.r,) and np.all(out >= 0)
+    elif which == "loop_norms":
+        inputs = tuple(data.draw(st.lists(st.sampled_from(["r", "dr", "d", "w", "v", "x", ""]),
+                                          max_size=3)))
+        rtol = data.draw(st.sampled_from([1e-8, 1e-3, 0.0, -1.0, np.nan, 2.0]))
+        out = call(d.loop_norms, inputs, per_output=data.draw(st.booleans()), rtol=rtol)
+        if out is not None:
+            assert len(out) == len(inputs) * (1 + (d.plant.r if out.rows and any(
+                row["output"] != "e" for row in out) else 0))
+            for row in out:
+                # rtol was accepted, so no channel may have failed on it.
+                assert row["status"] in ("finite", "unbounded"), row
+                if row["status"] == "finite":
+                    assert np.isfinite(row["norm"]) and row["norm"] >= 0
+                else:
+                    assert row["norm"] == np.inf and row["detail"]
+    elif which == "worst":
+        n_steps = data.draw(st.sampled_from([1, 7, 100, 0, -1, 2.5, np.nan, "x"]))
+        loop = data.draw(st.sampled_from(["state_feedback", "closed_loop", "open"]))
+        kind = data.draw(st.sampled_from(["sinusoid", "finite", "square"]))
+        amplitude = data.draw(st.sampled_from([1.0, 1e-3, 0.0, -1.0, np.inf]))
+        out = call(d.worst_case_disturbance, n_steps, loop=loop, kind=kind, amplitude=amplitude)
+        if out is not None:
+            assert out.signal.shape[0] == n_steps and np.all(np.isfinite(out.signal))
+            assert np.isfinite(out.gain) and out.gain >= 0
+    else:
+        Np = data.draw(st.sampled_from([0, 1, 5, 60, -1, 1.5, np.nan, "x", 10**7]))
+        out = call(d.preview_gains, Np)
+        if out is not None:
+            assert out.Kp.shape == (Np, d.plant.m, d.plant.r) and out.ramp_residual <= 1e-8
