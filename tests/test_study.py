@@ -179,15 +179,7 @@ def test_local_workers_limit_blas_threads_and_restore_them():
 
 def test_blas_limit_without_threadpoolctl(monkeypatch):
     """"auto" without threadpoolctl warns and runs; an explicit count fails loudly."""
-    import builtins
-    real_import = builtins.__import__
-
-    def no_threadpoolctl(name, *args, **kwargs):
-        if name == "threadpoolctl":
-            raise ImportError("No module named 'threadpoolctl' (test)")
-        return real_import(name, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "__import__", no_threadpoolctl)
+    monkeypatch.setitem(sys.modules, "threadpoolctl", None)  # import fails: not installed
     space = Grid(i=[0, 1])
     with pytest.warns(RuntimeWarning, match="threadpoolctl is not installed"):
         table = run_study(lambda i: {"v": i}, space, workers=2, progress=False)

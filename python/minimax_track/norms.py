@@ -10,6 +10,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_float, as_matrix, as_vector, core_options
+from ._extras import require
 from .errors import InputError
 
 
@@ -35,7 +36,7 @@ def _discrete_statespace(sys, dt):
     if not all(hasattr(sys, k) for k in ("dt", "ninputs", "noutputs")):
         raise InputError("sys must be a control.StateSpace, a control.TransferFunction or a "
                          f"tuple (A, B, C, D), got {type(sys).__name__}")
-    import control  # only when given one of its objects
+    control = require("control", "control", "hinf_norm of a python-control system")
     ss = control.ss(sys)
     if ss.dt == 0:
         raise InputError("a discrete-time system is needed, got a continuous-time one "

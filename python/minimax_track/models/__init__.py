@@ -5,7 +5,9 @@
 """
 
 from .quadrotor import (  # noqa: F401
-    DISTURBANCE_NAMES, INPUT_NAMES, OUTPUT_NAMES, PARAM_NAMES, RPM, STATE_NAMES, TRACK_NAMES,
+    DISTURBANCE_NAMES, DISTURBANCE_UNITS, INPUT_NAMES, INPUT_UNITS, MEASUREMENT_NAMES,
+    MEASUREMENT_UNITS, OUTPUT_NAMES, PARAM_NAMES, RPM, STATE_NAMES, STATE_UNITS, TRACK_NAMES,
+    TRACK_UNITS,
     body_from_earth, check_jacobian, params_dict, quadrotor, quadrotor_continuous,
     quadrotor_derivative, quadrotor_jacobian_fd, quadrotor_nonlinear, quadrotor_params,
     rotation_body_to_earth,
@@ -16,5 +18,6 @@ __all__ = [
     "quadrotor_continuous", "quadrotor_derivative", "quadrotor_jacobian_fd", "check_jacobian",
     "rotation_body_to_earth", "body_from_earth",
     "STATE_NAMES", "INPUT_NAMES", "DISTURBANCE_NAMES", "OUTPUT_NAMES", "TRACK_NAMES",
-    "PARAM_NAMES", "RPM",
+    "MEASUREMENT_NAMES", "STATE_UNITS", "INPUT_UNITS", "DISTURBANCE_UNITS", "MEASUREMENT_UNITS",
+    "TRACK_UNITS", "PARAM_NAMES", "RPM",
 ]

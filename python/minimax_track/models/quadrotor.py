@@ -32,6 +32,15 @@ DISTURBANCE_NAMES = ("d_u", "d_v", "d_w")
 OUTPUT_NAMES = ("n1", "n2", "n3", "n4", "u_dot", "v_dot", "w_dot", "P", "Q", "R",
                 "phi", "theta", "psi", "h")
 TRACK_NAMES = ("u", "v", "psi", "Z")
+#: The measurements y (the Plant's ``measurement_names``; ``OUTPUT_NAMES`` is the older name).
+MEASUREMENT_NAMES = OUTPUT_NAMES
+#: SI units (quadrotor.md): rotor speeds and motor commands in rad/s, body velocities m/s,
+#: body rates rad/s, Euler angles rad, Z m; the disturbance is a specific force, m/s^2.
+STATE_UNITS = ("rad/s",) * 4 + ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("m",)
+INPUT_UNITS = ("rad/s",) * 4
+DISTURBANCE_UNITS = ("m/s^2",) * 3
+MEASUREMENT_UNITS = ("rad/s",) * 4 + ("m/s^2",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("m",)
+TRACK_UNITS = ("m/s", "m/s", "rad", "m")
 PARAM_NAMES = ("mass", "g", "Ix", "Iy", "Iz", "arm", "b", "k", "tau", "n_min", "n_max")
 
 #: rad/s per rpm, for overriding the rotor range in rpm: ``n_max=8000 * RPM``.
@@ -112,9 +121,11 @@ def quadrotor(Ts=0.0125, params=None, **overrides):
     Returns
     -------
     Plant
-        n = 14, m = 4, nd = 3, r = 4, p = 14, nv = 14, ``dt = Ts``. Extra attributes:
-        ``params`` (dict), ``input_names``, ``disturbance_names``, ``output_names``,
-        ``track_names``, ``sensor_std`` (14,).
+        n = 14, m = 4, nd = 3, r = 4, p = 14, nv = 14, ``dt = Ts``, with the names and SI
+        units of every signal (``state_names``, ``input_names``, ``output_names`` = the
+        tracked ``[u, v, psi, Z]``, ``measurement_names``, ``disturbance_names`` and their
+        ``*_units``). Extra attributes: ``params`` (dict), ``track_names`` (= output_names),
+        ``sensor_std`` (14,).
 
     Raises
     ------
@@ -124,11 +135,11 @@ def quadrotor(Ts=0.0125, params=None, **overrides):
     p = quadrotor_params(params, **overrides)
     core = _core.quadrotor_linear_plant(p, float(Ts))
     plant = Plant(core.A, core.B, core.G, core.Cr, core.C, core.H, core.V, dt=float(Ts),
-                  state_names=STATE_NAMES)
+                  state_names=STATE_NAMES, input_names=INPUT_NAMES, output_names=TRACK_NAMES,
+                  measurement_names=MEASUREMENT_NAMES, disturbance_names=DISTURBANCE_NAMES,
+                  state_units=STATE_UNITS, input_units=INPUT_UNITS, output_units=TRACK_UNITS,
+                  measurement_units=MEASUREMENT_UNITS, disturbance_units=DISTURBANCE_UNITS)
     plant.params = params_dict(p)
-    plant.input_names = list(INPUT_NAMES)
-    plant.disturbance_names = list(DISTURBANCE_NAMES)
-    plant.output_names = list(OUTPUT_NAMES)
     plant.track_names = list(TRACK_NAMES)
     plant.sensor_std = np.array(_core.quadrotor_sensor_std(p))
     return plant

@@ -17,6 +17,7 @@ as in the paper), line style = plant (solid linear model, dashed nonlinear), ref
 
 import numpy as np
 
+from .._extras import require
 from .quadrotor_spiral import reference_trajectory, spatial_trajectory
 
 _STYLE = {
@@ -30,8 +31,9 @@ _MAIN = tuple(_STYLE)
 
 
 def _figure(w, h):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    FigureCanvasAgg = require("matplotlib.backends.backend_agg", "plot",
+                              "the quadrotor figures").FigureCanvasAgg
+    Figure = require("matplotlib.figure", "plot", "the quadrotor figures").Figure
     fig = Figure(figsize=(w, h), dpi=110, layout="constrained")
     FigureCanvasAgg(fig)
     return fig

@@ -6,6 +6,7 @@ import os
 import warnings
 
 from .._convert import is_integer
+from .._extras import install_hint, require
 from ..errors import InputError
 
 
@@ -32,13 +33,13 @@ def limit_blas(threads, required=True):
     if threads is None:
         return contextlib.nullcontext()
     try:
-        from threadpoolctl import threadpool_limits
-    except ImportError as exc:
+        threadpoolctl = require("threadpoolctl", "study", "blas_threads",
+                                otherwise="pass blas_threads=None")
+    except ImportError:
         if required:
-            raise ImportError("blas_threads needs threadpoolctl (pip install "
-                              "'minimax_track[study]'), or pass blas_threads=None") from exc
+            raise
         warnings.warn("threadpoolctl is not installed: local workers keep numpy's default "
-                      "BLAS threads (pip install 'minimax_track[study]')", RuntimeWarning,
+                      f"BLAS threads ({install_hint('threadpoolctl')})", RuntimeWarning,
                       stacklevel=4)  # the caller of run_study
         return contextlib.nullcontext()
-    return threadpool_limits(limits=threads)
+    return threadpoolctl.threadpool_limits(limits=threads)

@@ -37,6 +37,7 @@ import sys
 import numpy as np
 
 from .._convert import is_integer
+from .._extras import require
 from ..errors import InputError
 from .function import FunctionRef
 from .executors import EXECUTORS
@@ -172,7 +173,7 @@ class StudyConfig:
 def loads(text, base_dir=None):
     """Parse a TOML study from a string."""
     if tomllib is None:  # pragma: no cover
-        raise InputError("reading TOML on Python 3.10 needs the 'tomli' package")
+        require("tomli", "study", "reading TOML on Python 3.10")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

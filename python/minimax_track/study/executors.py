@@ -11,6 +11,7 @@ import concurrent.futures as cf
 import multiprocessing
 import os
 
+from .._extras import require
 from ..errors import InputError
 from .blas import limit_blas
 from .rows import evaluate
@@ -101,7 +102,7 @@ def run_pool(make_pool, workers, fn, todo, sink, retries):
 
 def run_dask(client, fn, todo, sink, retries):
     """The points on a Dask cluster, a bounded window of tasks at a time."""
-    from distributed import as_completed
+    as_completed = require("distributed", "study", "the dask executor").as_completed
 
     nthreads = sum(client.nthreads().values()) or 1
     queue = list(reversed(todo))
@@ -136,7 +137,7 @@ def run_dask(client, fn, todo, sink, retries):
 def dask_client(client):
     """(client, owned) for a Client or a scheduler address."""
     if isinstance(client, str):
-        from distributed import Client
+        Client = require("distributed", "study", "the dask executor").Client
         return Client(client), True
     if not hasattr(client, "submit") or not hasattr(client, "nthreads"):
         raise InputError(f"client must be a distributed.Client or a scheduler address, "

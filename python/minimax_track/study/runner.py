@@ -13,9 +13,7 @@ so the next run retries it.
 import os
 import warnings
 
-import pandas as pd
-import pyarrow as pa
-
+from .._extras import require
 from ..errors import InputError
 from .blas import blas_threads_per_worker
 from .executors import EXECUTORS, execute
@@ -25,6 +23,9 @@ from .rows import tidy
 from .sink import FLUSH_SECONDS, Sink, flush_interval_seconds
 from .space import as_space, unique_points
 from .store import ResultStore
+
+pd = require("pandas", "study", "minimax_track.study")
+pa = require("pyarrow", "study", "minimax_track.study")
 
 
 def _check_run(fn, executor, workers):

@@ -20,12 +20,13 @@ import os
 import time
 import uuid
 
-import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
-
+from .._extras import require
 from ..errors import InputError
 from .rows import tidy, tidy_order
+
+pd = require("pandas", "study", "minimax_track.study")
+pa = require("pyarrow", "study", "minimax_track.study")
+pq = require("pyarrow.parquet", "study", "minimax_track.study")
 
 _PREFIX = "part-"
 _TMP_PREFIX = ".tmp-"

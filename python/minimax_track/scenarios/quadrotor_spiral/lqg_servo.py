@@ -35,6 +35,7 @@ import math
 import numpy as np
 
 from ..._convert import as_float, as_matrix
+from ..._extras import require
 from ...errors import InputError, NumericalError
 from ...loop_statespace import LOOP_INPUTS
 from ...signals import GaussianNoise, UniformNoise
@@ -122,7 +123,7 @@ def design_lqg_servo(plant, weights, L, integrator_time=INTEGRATOR_TIME):
     NumericalError
         dlqr's solution fails its residual check or does not stabilise the design model.
     """
-    import control
+    control = require("control", "control", "lqg_servo")
 
     Ti = as_float(integrator_time, "integrator_time", positive=True)
     L = as_matrix(L, "L")
