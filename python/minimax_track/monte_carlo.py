@@ -17,6 +17,8 @@ from .controller import shared_gains
 from .errors import InputError
 from .metrics import Metrics, resolve_window
 from .preview import as_preview
+from .results_table import monte_carlo_frame
+from .signal_labels import plant_labels
 from .signals import realisation_seed
 from .sim_inputs import prepare_inputs
 
@@ -39,9 +41,13 @@ class MonteCarloResult:
     dhat : ([D,] R, N, nd) ndarray
     u : ([D,] R, N, m) ndarray
     yr, e : ([D,] R, N+1, r) ndarray
+    dt : float or None
+        Sample time of the plant in s (None: none; ``t`` is then the step k).
+    labels : dict
+        Names and units of the plant's signal groups, for :meth:`to_pandas`.
     """
 
-    def __init__(self, raw, lead, R, N, n, r_arr, dt, windows, seeds):
+    def __init__(self, raw, lead, R, N, n, r_arr, dt, windows, seeds, labels=None):
         shape = lead + (R,)
         nr = r_arr.shape[1]
         self.rms = raw["rms"].reshape(shape + (nr,))
@@ -50,6 +56,8 @@ class MonteCarloResult:
         self.metrics = Metrics(self.rms, self.max, self.steady_state, *windows)
         self.seeds = seeds
         self.N = N
+        self.dt = dt if dt else None
+        self.labels = labels
         self.t = np.arange(N + 1) * (dt if dt else 1.0)
         self.x = self.xhat = self.dhat = self.u = self.yr = self.e = None
         if "x" in raw:
@@ -61,6 +69,30 @@ class MonteCarloResult:
             self.u = raw["u"].reshape(shape + (N, raw["u"].shape[1]))
             self.yr = raw["yr"].reshape(shape + (N + 1, nr))
             self.e = raw["e"].reshape(shape + (N + 1, nr))
+
+    def to_pandas(self, signals=None):
+        """The trajectories as one DataFrame (needs pandas and ``trajectories=True``).
+
+        Parameters
+        ----------
+        signals : None, str or sequence of str
+            Of ``x, xhat, dhat, u, yr, e`` (default all).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index levels ``design`` (only for a list of designs), ``realisation`` (0..R-1,
+            seeds in ``self.seeds``) and ``t`` in s (``k`` without ``dt``); columns and
+            NaN padding as :meth:`SimulationResult.to_pandas`.
+
+        Raises
+        ------
+        InputError
+            An unknown signal, or a run without ``trajectories=True``.
+        ImportError
+            One line naming the extra when pandas is not installed.
+        """
+        return monte_carlo_frame(self, signals)
 
     def __repr__(self):
         return f"MonteCarloResult(shape={self.rms.shape}, N={self.N}, trajectories={self.x is not None})"
@@ -133,4 +165,4 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     seeds = [realisation_seed(base, i) for i in range(R)]
     lead = (len(gains),) if many else ()
     return MonteCarloResult(raw, lead, R, steps, int(gains[0].n), r_arr,
-                            getattr(plant, "dt", None), (win, steady), seeds)
+                            getattr(plant, "dt", None), (win, steady), seeds, plant_labels(plant))

@@ -22,6 +22,9 @@ from .controller import shared_gains
 from .errors import InputError
 from .metrics import tracking_metrics
 from .preview import as_preview
+from .results_plot import plot_result
+from .results_table import simulation_frame
+from .signal_labels import plant_labels
 from .sim_inputs import prepare_inputs
 
 
@@ -58,12 +61,19 @@ class SimulationResult:
         Measurement noise v_k applied (only with ``record_signals=True``).
     N : int
         Number of steps.
+    dt : float or None
+        Sample time of the plant in s; None when it has none (``t`` is then the step k).
+    labels : dict
+        Names and units of the plant's signal groups (:func:`.signal_labels.plant_labels`),
+        naming the channels in :meth:`to_pandas` and :meth:`plot`.
     """
 
-    def __init__(self, raw, r, n, dt):
+    def __init__(self, raw, r, n, dt, labels=None):
         z = raw["z"]
         self._z = z
         self.N = r.shape[0] - 1
+        self.dt = dt if dt else None
+        self.labels = labels
         self._dt = dt if dt else 1.0
         self._t = None
         self.x = raw["x"]
@@ -88,6 +98,58 @@ class SimulationResult:
     def metrics(self, window=None, steady_window=None):
         """:func:`minimax_track.metrics.tracking_metrics` of ``e``."""
         return tracking_metrics(self.e, window, steady_window)
+
+    def to_pandas(self, signals=None):
+        """The run as a DataFrame indexed by time, a column per channel (needs pandas).
+
+        Parameters
+        ----------
+        signals : None, str or sequence of str
+            Of ``x, xhat, dhat, u, yr, r, e, y, d, w, v`` (default: all the run holds).
+
+        Returns
+        -------
+        pandas.DataFrame
+            (N+1, channels): index ``t`` in s (``k`` without ``dt``), columns
+            ``"<signal>:<channel>"`` named by the plant (``"e:Z"``); the N-sample signals
+            (``xhat, dhat, u, y, d, w, v``) are NaN in the last row; ``df.attrs["units"]``
+            maps columns to units. See :mod:`minimax_track.results_table`.
+
+        Raises
+        ------
+        InputError
+            An unknown signal or one not recorded.
+        ImportError
+            One line naming the extra when pandas is not installed.
+        """
+        return simulation_frame(self, signals)
+
+    def plot(self, signals=("e",), ax=None):
+        """A matplotlib figure of the chosen signals against time (needs matplotlib).
+
+        One subplot per channel; signals of the same channels share it (``("yr", "r")``:
+        each tracked output with its reference). Axes are labelled with the plant's names
+        and units. Not drawn on screen (no pyplot): save it, or display it in a notebook.
+
+        Parameters
+        ----------
+        signals : str or sequence of str
+            Of ``x, xhat, dhat, u, yr, r, e, y, d, w, v`` (default the tracking error).
+        ax : matplotlib Axes or sequence of Axes, optional
+            One Axes for everything, or one per subplot; default a new figure.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        InputError
+            An unknown or unrecorded signal, or a wrong number of Axes.
+        ImportError
+            One line naming the extra when matplotlib is not installed.
+        """
+        return plot_result(self, signals, ax)
 
     def __repr__(self):
         return (f"SimulationResult(N={self.N}, n={self.x.shape[1]}, m={self.u.shape[1]}, "
@@ -177,10 +239,12 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
         _core.simulate_into(gains=gains, seed=as_seed(seed), x=out.x, z=out._z, u=out.u,
                             yr=out.yr, e=out.e, **kwargs)
         out.r = r_arr
+        out.labels = plant_labels(plant)
         return out
     raw = _core.simulate(gains=gains, seed=as_seed(seed), record_signals=bool(record_signals),
                          **kwargs)
-    return SimulationResult(raw, r_arr, int(gains.n), getattr(plant, "dt", None))
+    return SimulationResult(raw, r_arr, int(gains.n), getattr(plant, "dt", None),
+                            plant_labels(plant))
 
 
 def buffer_pool_bytes():
