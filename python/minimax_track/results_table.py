@@ -21,7 +21,7 @@ from .errors import InputError, NumericalError
 from .signal_labels import SIGNALS, channel_labels, check_signals
 
 #: Signals of a single run, in column order (the N-row ones NaN-padded at k = N).
-SIMULATION_SIGNALS = ("x", "xhat", "dhat", "u", "yr", "r", "e", "y", "d", "w", "v")
+SIMULATION_SIGNALS = tuple(SIGNALS)
 #: Signals a Monte Carlo run keeps with ``trajectories=True``.
 MONTE_CARLO_SIGNALS = ("x", "xhat", "dhat", "u", "yr", "e")
 
@@ -124,4 +124,4 @@ def monte_carlo_frame(result, signals=None):
     return _frame(pd, data, index, cols, units, time_unit)
 
 
-__all__ = ["simulation_frame", "monte_carlo_frame", "SIGNALS"]
+__all__ = ["simulation_frame", "monte_carlo_frame"]

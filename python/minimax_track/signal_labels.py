@@ -11,20 +11,20 @@ names do (:func:`~minimax_track.loop_statespace.loop_state_names`).
 from .errors import InputError
 from .plant import SIGNAL_GROUPS
 
-#: Signal of a result -> (plant signal group, description). The measurement noise v has
+#: Signal of a result -> (plant signal group, description), in table column order. The measurement noise v has
 #: no group of the plant: its channels are V's columns, v0, v1, ... without unit
 #: (normalised: V v has the measurement's units).
 SIGNALS = {
     "x": ("state", "state"),
     "xhat": ("state", "state estimate"),
+    "dhat": ("disturbance", "disturbance estimate"),
     "u": ("input", "control input"),
     "yr": ("output", "tracked output"),
     "r": ("output", "reference"),
     "e": ("output", "tracking error"),
-    "dhat": ("disturbance", "disturbance estimate"),
+    "y": ("measurement", "measurement"),
     "d": ("disturbance", "deterministic disturbance"),
     "w": ("disturbance", "stochastic disturbance"),
-    "y": ("measurement", "measurement"),
     "v": ("noise", "measurement noise"),
 }
 

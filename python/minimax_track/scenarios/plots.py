@@ -32,8 +32,8 @@ _MAIN = tuple(_STYLE)
 
 def _figure(w, h):
     FigureCanvasAgg = require("matplotlib.backends.backend_agg", "plot",
-                              "the quadrotor figures").FigureCanvasAgg
-    Figure = require("matplotlib.figure", "plot", "the quadrotor figures").Figure
+                              "plotting the quadrotor figures").FigureCanvasAgg
+    Figure = require("matplotlib.figure", "plot", "plotting the quadrotor figures").Figure
     fig = Figure(figsize=(w, h), dpi=110, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
