@@ -48,7 +48,7 @@ class Metrics:
     rms : ndarray
         Root mean square of e over ``window``.
     max : ndarray
-        Maximum of |e| over ``window``.
+        Maximum of ``|e|`` over ``window``.
     steady_state : ndarray
         Mean (signed) of e over ``steady_window``.
     window, steady_window : (int, int)
