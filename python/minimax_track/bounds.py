@@ -55,6 +55,19 @@ def decay_bound(A, R_sigma=None):
     ------
     InputError
         A not square or not finite, unstable, or R_sigma outside ``(rho(A), 1)``.
+
+    Examples
+    --------
+    A Jordan block at 0.5: ``||A^k|| <= K R^k`` with ``R`` between 0.5 and 1.
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> b = mt.decay_bound(np.array([[0.5, 1.0], [0.0, 0.5]]))
+    >>> float(b.radius), float(b.R), round(float(b.K), 3)
+    (0.5, 0.75, 3.699)
+    >>> k = 10; A = np.array([[0.5, 1.0], [0.0, 0.5]])
+    >>> bool(np.linalg.norm(np.linalg.matrix_power(A, k), 2) <= b.K * b.R**k)
+    True
     """
     A = as_matrix(A, "A")
     return _core.decay_bound(A, None if R_sigma is None else as_float(R_sigma, "R_sigma"))
@@ -88,6 +101,18 @@ def peak_gain(sys, *, tol=1e-9, max_steps=None):
         Bad shapes, NaN/Inf, a continuous-time system, bad options.
     NumericalError
         The sums did not converge within ``max_steps`` (too close to the unit circle).
+
+    Examples
+    --------
+    ``x+ = 0.5 x + u``, ``y = x``: the l1 norm of the impulse response is
+    ``sum_k 0.5^k = 2``.
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> sys = (np.array([[0.5]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[0.0]]))
+    >>> g = mt.peak_gain(sys)
+    >>> bool(g.lower[0, 0] <= 2.0 <= g.upper[0, 0]), round(float(g.upper[0, 0]), 6)
+    (True, 2.0)
     """
     A, B, C, D, _, names = _discrete_statespace(sys, None)
     return _peak_gain(A, B, C, D, tol, max_steps, names)
@@ -185,6 +210,22 @@ def loop_peak_gains(design, inputs=LOOP_INPUTS, outputs=("e",), *, tol=1e-9):
     LoopPeakGains
         ``upper[g]`` (l, k): ``|e_i| <= sum_j upper[g][i, j] max_k |g_j(k)|`` summed over
         the groups; ``unbounded[g]`` names the channels with an infinite gain and the modes.
+
+    Examples
+    --------
+    The exact peak gain from the disturbance to the tracking error of a design:
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> gains = mt.loop_peak_gains(design, inputs=("d",))
+    >>> gains.upper["d"].round(4)
+    array([[0.1152]])
+    >>> gains.bound({"d": np.array([0.2])}).round(4)  # |d_k| <= 0.2 for all k: max |e|
+    array([0.023])
     """
     plant = design.plant
     A, B, C, D = loop_channels(plant, design, inputs, outputs)
@@ -238,6 +279,17 @@ def error_bound(design, *, r_max=0.0, dr_max=0.0, d_max=0.0, w_max=0.0, v_max=0.
         The bound of each tracking-error component: tight (the sign-of-impulse-response
         input attains it as time grows). Inf (with an UnboundedWarning naming the modes)
         where a bounded group reaches a unit-circle mode the error sees.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> mt.error_bound(design, d_max=0.2).round(4)  # max |e_k| for every |d_k| <= 0.2
+    array([0.023])
     """
     b = _input_bounds(design.plant, r=r_max, dr=dr_max, d=d_max, w=w_max, v=v_max)
     if not b:
@@ -286,6 +338,17 @@ def ramp_error(design, dr, d=None):
         on or outside the unit circle that the ramp reaches and e sees.
     NumericalError
         A steady-state solve failed its backward-error check.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> mt.ramp_error(design, [0.005]).round(4)  # the settled error on a ramp of 0.005/step
+    array([0.0984])
     """
     plant = design.plant
     sizes, _ = _sizes(plant)
@@ -424,6 +487,18 @@ def paper_bounds(design, *, r_max=0.0, r0=0.0, dr=0.0, d_max=0.0, w_max=0.0, v_m
     PaperBounds
         Printable; ``state_ratio`` and ``error_ratio`` say how conservative (21) and (23)
         are. Inf where an input group reaches a unit-circle mode (with an UnboundedWarning).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> b = mt.paper_bounds(design, r0=1.0, dr=0.005, d_max=0.2)
+    >>> bool(b.state_ratio >= 1.0), bool(b.error_ratio >= 1.0)  # (21), (23) hold, loosely
+    (True, True)
     """
     plant = design.plant
     pc = core_plant(plant)

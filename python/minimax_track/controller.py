@@ -162,6 +162,23 @@ class Controller:
         Np.
     window : (Np+1, r) ndarray
         With preview: the window ``r_{k+1} .. r_{k+1+Np}`` of the last step.
+
+    Examples
+    --------
+    Step the runtime controller by hand (what :func:`minimax_track.simulate` does in C++):
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> c = design.controller()
+    >>> c
+    Controller(n=2, nd=1, m=1, p=2, r=1)
+    >>> u = c.step(y=np.zeros(2), r=[0.0], r_next=[0.1])  # measurement y_k, r_k, r_{k+1}
+    >>> u.shape
+    (1,)
     """
 
     def __init__(self, plant, design, preview=0):

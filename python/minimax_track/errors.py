@@ -25,7 +25,17 @@ class DesignError(Exception):
 
 
 class InputError(DesignError, ValueError):
-    """Bad input: shape, finiteness, symmetry, definiteness, a paper assumption, an option."""
+    """Bad input: shape, finiteness, symmetry, definiteness, a paper assumption, an option.
+
+    Examples
+    --------
+    >>> import minimax_track as mt
+    >>> try:
+    ...     mt.place([[1.0]], [[1.0]], [float("nan")])
+    ... except mt.InputError as e:
+    ...     print(type(e).__name__, isinstance(e, ValueError))
+    InputError True
+    """
 
 
 class NumericalError(DesignError, np.linalg.LinAlgError):

@@ -82,6 +82,14 @@ def tracking_metrics(e, window=None, steady_window=None):
     Returns
     -------
     Metrics
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> m = mt.tracking_metrics(np.array([[0.1], [-0.2], [0.1]]))
+    >>> m.rms.round(4), m.max, m.steady_state
+    (array([0.1414]), array([0.2]), array([0.1]))
     """
     arr = as_matrix(e, "e")
     if arr.shape[0] < 1:

@@ -106,6 +106,21 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     Returns
     -------
     MonteCarloResult
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> from minimax_track.signals import GaussianNoise, ramp
+    >>> r = ramp([0.05], 201, dt=dt)
+    >>> mc = mt.monte_carlo(plant, design, r, d=[0.2], v=GaussianNoise(1e-4 * np.eye(2)),
+    ...                     realisations=8, seed=0)
+    >>> mc.rms.shape  # (realisations, r)
+    (8, 1)
     """
     many = isinstance(design, (list, tuple))
     designs = list(design) if many else [design]

@@ -77,6 +77,16 @@ def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):
         outside the unit circle that the transfer function sees (named, with its states).
     NumericalError
         The iteration did not converge or the result failed its sweep verification.
+
+    Examples
+    --------
+    ``x+ = 0.5 x + u``, ``y = x``: the peak is at frequency 0, ``1 / (1 - 0.5)``.
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> sys = (np.array([[0.5]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[0.0]]))
+    >>> mt.hinf_norm(sys, dt=True)
+    (2.0, 0.0)
     """
     result, sys_dt = hinf_norm_result(sys, dt=dt, rtol=rtol, max_iter=max_iter)
     return result.norm, result.peak_frequency / (1.0 if sys_dt is True else sys_dt)
@@ -111,6 +121,14 @@ def sigma_max_response(sys, omega, *, dt=None):
     -------
     (k,) ndarray
         ``sigma_max(G(e^{j omega dt}))``; ``inf`` at a pole on the unit circle.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> sys = (np.array([[0.5]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[0.0]]))
+    >>> mt.sigma_max_response(sys, [0.0, np.pi], dt=True).round(4)  # 1/|z - 0.5| at z = 1, -1
+    array([2.    , 0.6667])
     """
     A, B, C, D, sys_dt, _ = _discrete_statespace(sys, dt)
     w = as_vector(omega, "omega") * (1.0 if sys_dt is True else sys_dt)

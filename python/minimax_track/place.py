@@ -94,5 +94,16 @@ def place(A, B, poles):
         Invalid input (see :func:`solve_place`).
     NumericalError
         The result failed its verification.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> A = np.array([[1.0, 0.1], [0.0, 1.0]]); B = np.array([[0.005], [0.1]])
+    >>> K = mt.place(A, B, [0.5, 0.6])
+    >>> K.round(6)
+    array([[20.,  8.]])
+    >>> np.sort(np.linalg.eigvals(A - B @ K)).round(6)
+    array([0.5, 0.6])
     """
     return solve_place(A, B, poles).K

@@ -100,6 +100,19 @@ def preview_gains(design, Np):
         On a negative or non-integer ``Np``, or an object that is not a Design.
     NumericalError
         When the computed gains fail the ramp identity.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> gains = mt.preview_gains(design, 20)
+    >>> gains
+    PreviewGains(Np=20, reach=161)
+    >>> c = design.controller(preview=20)  # the runtime controller reads r ahead
     """
     Np = as_preview(Np, "Np")
     core = _core_design(design)
@@ -110,7 +123,19 @@ def preview_gains(design, Np):
 
 
 def preview_reach(design):
-    """The reach of preview of ``design`` (see :attr:`PreviewGains.reach`), an int."""
+    """The reach of preview of ``design`` (see :attr:`PreviewGains.reach`), an int.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> mt.preview_reach(design)  # previewing further than this changes nothing
+    161
+    """
     return int(_core.preview_reach(np.asarray(_core_design(design).T)))
 
 

@@ -32,27 +32,56 @@ def _time(rows, dt):
 
 
 def constant(value, rows):
-    """``value`` (k,) repeated: (rows, k)."""
+    """``value`` (k,) repeated: (rows, k).
+
+    Examples
+    --------
+    >>> from minimax_track import signals
+    >>> signals.constant([1.0, 2.0], 2)
+    array([[1., 2.],
+           [1., 2.]])
+    """
     v = _vec(value, "value")
     return np.tile(v, (_rows(rows), 1))
 
 
 def step(value, rows, at=0.0, before=0.0, dt=1.0):
-    """``before`` for ``t < at``, ``value`` from ``t >= at``: (rows, k)."""
+    """``before`` for ``t < at``, ``value`` from ``t >= at``: (rows, k).
+
+    Examples
+    --------
+    >>> from minimax_track import signals
+    >>> signals.step([1.0], 4, at=1.0, dt=0.5)[:, 0]
+    array([0., 0., 1., 1.])
+    """
     v, b = np.broadcast_arrays(_vec(value, "value"), _vec(before, "before"))
     t = _time(rows, dt)[:, None]
     return np.where(t >= float(at), v, b).astype(float)
 
 
 def ramp(slope, rows, offset=0.0, start=0.0, dt=1.0):
-    """``offset + slope * max(t - start, 0)``: (rows, k)."""
+    """``offset + slope * max(t - start, 0)``: (rows, k).
+
+    Examples
+    --------
+    >>> from minimax_track import signals
+    >>> signals.ramp([1.0], 3, dt=0.5)[:, 0]  # slope per second
+    array([0. , 0.5, 1. ])
+    """
     s, o = np.broadcast_arrays(_vec(slope, "slope"), _vec(offset, "offset"))
     t = _time(rows, dt)[:, None]
     return o + s * np.maximum(t - float(start), 0.0)
 
 
 def sinusoid(amplitude, rows, period, phase=0.0, offset=0.0, dt=1.0):
-    """``offset + amplitude * sin(2 pi t / period + phase)``: (rows, k)."""
+    """``offset + amplitude * sin(2 pi t / period + phase)``: (rows, k).
+
+    Examples
+    --------
+    >>> from minimax_track import signals
+    >>> signals.sinusoid([1.0], 3, period=4.0)[:, 0].round(12)
+    array([0., 1., 0.])
+    """
     a, p, ph, o = np.broadcast_arrays(_vec(amplitude, "amplitude"), _vec(period, "period"),
                                       _vec(phase, "phase"), _vec(offset, "offset"))
     if np.any(p <= 0):
@@ -81,7 +110,15 @@ class NoiseSource:
 class GaussianNoise(NoiseSource):
     """Zero-mean Gaussian noise with covariance ``cov`` (dim, dim), symmetric positive
     semidefinite (a singular covariance is allowed). A sample is ``F n`` with
-    ``F F' = cov`` from the eigendecomposition and ``n`` standard normal."""
+    ``F F' = cov`` from the eigendecomposition and ``n`` standard normal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from minimax_track import GaussianNoise
+    >>> GaussianNoise(np.eye(2)).samples(3, seed=1).shape  # reproducible from the seed
+    (3, 2)
+    """
 
     def __init__(self, cov):
         self.cov = as_matrix(cov, "cov")
@@ -92,7 +129,15 @@ class GaussianNoise(NoiseSource):
 
 
 class UniformNoise(NoiseSource):
-    """Independent uniform components on ``[-bound_i, bound_i]``; ``bound`` (dim,) >= 0."""
+    """Independent uniform components on ``[-bound_i, bound_i]``; ``bound`` (dim,) >= 0.
+
+    Examples
+    --------
+    >>> from minimax_track import UniformNoise
+    >>> x = UniformNoise([0.1, 0.2]).samples(1000, seed=0)
+    >>> bool((abs(x) <= [0.1, 0.2]).all())
+    True
+    """
 
     def __init__(self, bound):
         self.bound = as_vector(bound, "bound")
@@ -104,7 +149,14 @@ class UniformNoise(NoiseSource):
 
 def realisation_seed(seed, i):
     """The noise seed of Monte Carlo realisation ``i`` for base ``seed``: ``simulate(...,
-    seed=realisation_seed(seed, i))`` reproduces that realisation."""
+    seed=realisation_seed(seed, i))`` reproduces that realisation.
+
+    Examples
+    --------
+    >>> import minimax_track as mt
+    >>> mt.realisation_seed(0, 1) == mt.realisation_seed(0, 1) != mt.realisation_seed(0, 2)
+    True
+    """
     return int(_core.realisation_seed(as_seed(seed), as_int(i, "i", 0, 2**64 - 1)))
 
 

@@ -148,6 +148,21 @@ def loop_norms(design, inputs=("d", "w", "v"), *, per_output=False, rtol=1e-8):
     ------
     InputError
         Not a Design, unknown input group, bad rtol.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> norms = mt.loop_norms(design)  # the real loop: plant, filter and law (17)
+    >>> print(norms)  # doctest: +ELLIPSIS
+    H-infinity norms of the closed loop (plant + filter + law (17)) to e; ...
+    input  output          norm  peak rad/sample
+    d      e          0.0813105         0.261752
+    ...
     """
     plant = _plant_of(design)
     if isinstance(inputs, str) or not inputs or any(g not in LOOP_INPUTS for g in inputs):
@@ -284,6 +299,23 @@ def worst_case_disturbance(design, n_steps, *, loop="state_feedback", kind="sinu
     NumericalError
         The Lanczos iteration did not settle in max_iter steps, or the finite gain exceeds
         the channel's H-infinity bound (a failed verification).
+
+    Examples
+    --------
+    The game channel's worst sinusoid meets its H-infinity norm, the certificate of the
+    design (at most gamma):
+
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2))
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> wc = mt.worst_case_disturbance(design, 200)
+    >>> wc.signal.shape  # (n_steps, 2 nd): [dd; ddhat]
+    (200, 2)
+    >>> bool(abs(wc.gain - wc.norm) <= 1e-6 * wc.norm <= design.gamma)
+    True
     """
     n_steps = as_int(n_steps, "n_steps", 1, 10**8)
     amplitude = as_float(amplitude, "amplitude", positive=True)
