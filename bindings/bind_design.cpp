@@ -98,4 +98,4 @@ static mt_bind::Register reg([](py::module_& m) {
   m.def("design", &mt::design, py::arg("plant"), py::arg("weights"), py::arg("options"), release());
   m.def("finite_horizon", &mt::finite_horizon, py::arg("design"), py::arg("B"), py::arg("Ru"),
         py::arg("dr"), release());
-});
+}, 50);  // after Plant, before the binders whose functions take a Design

@@ -20,4 +20,4 @@ static mt_bind::Register reg([](py::module_& m) {
       .def_readwrite("dt", &mt::Plant::dt)
       .def_readwrite("state_names", &mt::Plant::state_names)
       .def("validate", &mt::Plant::validate);
-});
+}, 0);  // before every binder whose functions take a Plant (their signatures name it)

@@ -70,7 +70,7 @@ static mt_bind::Register reg([](py::module_& m) {
   py::class_<mt::QuadrotorPlant, mt::PlantModel, std::shared_ptr<mt::QuadrotorPlant>>(
       m, "QuadrotorPlant")
       .def(py::init<const mt::QuadrotorParams&, double, int>(),
-           py::arg("params") = mt::QuadrotorParams(), py::arg("Ts") = 0.0125,
+           py::arg_v("params", mt::QuadrotorParams(), "QuadrotorParams()"), py::arg("Ts") = 0.0125,
            py::arg("substeps") = 4)
       .def_property_readonly("params", &mt::QuadrotorPlant::params)
       .def_property_readonly("Ts", &mt::QuadrotorPlant::Ts)

@@ -66,4 +66,4 @@ static mt_bind::Register reg([](py::module_& m) {
         py::arg("options"), release());
   m.def("dlqe", &mt::dlqe, py::arg("A"), py::arg("G"), py::arg("C"), py::arg("QN"), py::arg("RN"),
         py::arg("options"), release());
-});
+}, 0);  // before the design binder, whose options and results name these types

@@ -63,7 +63,7 @@ sphinx_gallery_conf = {
     "examples_dirs": [os.path.join(ROOT, "examples")],
     "gallery_dirs": ["auto_examples"],
     "filename_pattern": r"/plot_",
-    "ignore_pattern": r"^(quadrotor_spiral|quadrotor_study)\.py$",  # matched on file names
+    "ignore_pattern": r"^(?!plot_).*\.py$",  # only the plot_ scripts; matched on file names
     "download_all_examples": False,
     "remove_config_comments": True,
     "within_subsection_order": "FileNameSortKey",

@@ -42,9 +42,6 @@ def test_stub_is_python_and_names_every_export(generated):
     assert public <= defined, f"not in the stub: {sorted(public - defined)}"
 
 
-@pytest.mark.xfail(strict=True, reason="bindings: functions taking Plant / Design are bound "
-                   "before those classes (registry order), and QuadrotorPlant's default "
-                   "params has no printable repr (py::arg_v); the stub shows '...' there")
 def test_every_signature_is_expressible(generated):
     _, invalid = generated
     assert invalid == [], f"signatures with C++ types or unprintable defaults: {invalid}"

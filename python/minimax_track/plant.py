@@ -53,7 +53,9 @@ def _units(values, arg, size):
 
 
 class Plant:
-    """Discrete-time LTI plant with deterministic and stochastic disturbance, equation (1)::
+    """Discrete-time LTI plant with deterministic and stochastic disturbance.
+
+    Equation (1) of the paper::
 
         x[k+1] = A x[k] + B ut[k] + G (d[k] + w[k])
         yr[k]  = Cr x[k]

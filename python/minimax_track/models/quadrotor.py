@@ -177,7 +177,7 @@ def quadrotor_derivative(x=None, delta=None, d=None, *, absolute=False, params=N
     ----------
     x : (14,) array_like, optional
         State, deviation coordinates (default hover); absolute rotor speeds when
-        ``absolute=True``. |theta| < pi/2 (ZYX Euler singularity: NumericalError).
+        ``absolute=True``. ``|theta| < pi/2`` (ZYX Euler singularity: NumericalError).
     delta : (4,) array_like, optional
         Motor-command deviations (default 0); commands ``n0 + MIX delta`` are saturated to
         ``[n_min, n_max]``.
@@ -232,7 +232,7 @@ def quadrotor_nonlinear(Ts=0.0125, substeps=4, params=None, **overrides):
 
     delta and d are held over the sample (zero-order hold); the continuous model is
     integrated by fixed-step RK4 with ``substeps`` steps per sample (default 4: the motor
-    pole -20 rad/s gives |lambda h| = 0.0625, RK4's relative error per sample ~1e-7).
+    pole -20 rad/s gives ``|lambda h| = 0.0625``, RK4's relative error per sample ~1e-7).
     Deviation coordinates as in the module docstring, so it is a drop-in replacement for
     the sampled linear plant of :func:`quadrotor`.
 

@@ -32,26 +32,29 @@ def scenario_metrics(result, fraction=0.5):
     Steady-state quantities use the last ``fraction`` of the run (:func:`steady_window`).
     Tracking errors ``e = yr - r`` are of the TRUE plant outputs.
 
-    Keys
-    ----
-    ``azimuth_ss_deg``
-        Mean yaw error (deg) over the steady window (the paper's "about -0.11 deg").
-    ``altitude_err_min_cm``, ``altitude_err_max_cm``
-        Band of the altitude error ``h - h_ref = -(Z - Z_ref)`` (cm) over the steady window
-        (the paper's "within +-1 cm").
-    ``rms_u_cm_s``, ``rms_v_cm_s``, ``rms_psi_deg``, ``rms_Z_cm``
-        RMS tracking errors over the steady window; ``max_*`` their maximum moduli;
-        ``mean_*`` their means.
-    ``all_rms_u_cm_s``, ``all_rms_v_cm_s``
-        RMS velocity errors over the whole run (the start's 0.5 m/s step included).
-    ``est_rms_u_cm_s``, ``est_rms_v_cm_s``
-        RMS of the velocity ESTIMATION errors ``uhat - u`` over the steady window (u and v
-        are not measured, ERRATA E11).
-    ``horizontal_dev_max_m``, ``horizontal_dev_final_m``
-        Distance between the flown and the reference horizontal position (m): maximum over
-        the run and at the end.
-    ``finite``
-        1.0 when every trajectory value is finite, else 0.0.
+    Returns
+    -------
+    dict of str to float
+        The keys:
+
+        ``azimuth_ss_deg``
+            Mean yaw error (deg) over the steady window (the paper's "about -0.11 deg").
+        ``altitude_err_min_cm``, ``altitude_err_max_cm``
+            Band of the altitude error ``h - h_ref = -(Z - Z_ref)`` (cm) over the steady window
+            (the paper's "within +-1 cm").
+        ``rms_u_cm_s``, ``rms_v_cm_s``, ``rms_psi_deg``, ``rms_Z_cm``
+            RMS tracking errors over the steady window; ``max_*`` their maximum moduli;
+            ``mean_*`` their means.
+        ``all_rms_u_cm_s``, ``all_rms_v_cm_s``
+            RMS velocity errors over the whole run (the start's 0.5 m/s step included).
+        ``est_rms_u_cm_s``, ``est_rms_v_cm_s``
+            RMS of the velocity ESTIMATION errors ``uhat - u`` over the steady window (u and v
+            are not measured, ERRATA E11).
+        ``horizontal_dev_max_m``, ``horizontal_dev_final_m``
+            Distance between the flown and the reference horizontal position (m): maximum over
+            the run and at the end.
+        ``finite``
+            1.0 when every trajectory value is finite, else 0.0.
     """
     e = np.asarray(result.e, dtype=float)
     out = {}
