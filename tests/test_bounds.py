@@ -266,3 +266,26 @@ def test_quadrotor_gains_name_the_unexcited_modes(quadrotor):
         pb = bounds.paper_bounds(quadrotor, r_max=0.1, dr=[0, 0, 0.2 * quad.TS, -0.1 * quad.TS],
                                  d_max=0.15, w_max=0.02)
     assert pb.state_paper >= pb.state_exact.max() and pb.error_paper >= pb.error_exact.max()
+
+
+def test_loop_peak_gains_bound_refuses_bad_bounds():
+    # A public method: bad bounds are InputErrors naming the group, not numpy errors.
+    from support.designs import real_design
+    from support.plants import small_plant
+    design = real_design(small_plant(seed=3))
+    gains = mt.loop_peak_gains(design, ("d",))
+    nd = design.plant.nd
+    np.testing.assert_allclose(gains.bound({"d": 0.2}), gains.bound({"d": np.full(nd, 0.2)}))
+    np.testing.assert_allclose(gains.bound({"d": [0.2] * nd}), gains.bound({"d": 0.2}))
+    for bad, match in (({"x": 1.0}, "input group 'x'"), ({"d": -1.0}, "finite and >= 0"),
+                       ({"d": np.nan}, "finite and >= 0"), ({"d": [1.0] * (nd + 1)}, "bounds"),
+                       ([("d", 1.0)], "dict")):
+        with pytest.raises(mt.InputError, match=match):
+            gains.bound(bad)
+
+
+def test_paper_bounds_text_without_an_error():
+    from support.designs import real_design
+    from support.plants import small_plant
+    b = mt.paper_bounds(real_design(small_plant(seed=3)), r_max=1.0)
+    assert np.isnan(b.error_ratio) and "no ratio" in str(b) and "nan" not in str(b)

@@ -164,8 +164,15 @@ class LoopPeakGains:
         """``(l,)`` ``sum_g upper[g] @ bounds[g]`` for the groups in ``bounds`` (dict of (k,)
         arrays >= 0). An infinite gain times a zero bound counts as zero; an infinite
         result warns (UnboundedWarning) naming the channels and modes."""
+        if not isinstance(bounds, dict):
+            raise InputError(f"bounds must be a dict of input group -> bound, got "
+                             f"{type(bounds).__name__}")
         total = np.zeros(next(iter(self.upper.values())).shape[0])
-        for g, b in bounds.items():
+        for g, value in bounds.items():
+            if g not in self.upper:
+                raise InputError(f"bounds names input group {g!r}; these gains have "
+                                 f"{sorted(self.upper)}")
+            b = _checked_bound(value, f"bounds[{g!r}]", self.upper[g].shape[1])
             total += np.where(b > 0, self.upper[g], 0.0) @ b  # Inf x 0 -> 0
             hit = [text for text, (_, j) in zip(self.unbounded[g], self.channels[g]) if b[j] > 0]
             if hit:
@@ -252,13 +259,18 @@ def _input_bounds(plant, **given):
     sizes, _ = _sizes(plant)
     out = {}
     for g, value in given.items():
-        name = f"{g}_max"
-        b = _sized(as_vector(value, name), name, sizes[g])
-        if not np.all(np.isfinite(b) & (b >= 0)):
-            raise InputError(f"{name} must be finite and >= 0, got {b}")
+        b = _checked_bound(value, f"{g}_max", sizes[g])
         if np.any(b > 0):
             out[g] = b
     return out
+
+
+def _checked_bound(value, name, k):
+    """A per-component bound: (k,) finite and >= 0 (a scalar applies to every component)."""
+    b = _sized(as_vector(value, name), name, k)
+    if not np.all(np.isfinite(b) & (b >= 0)):
+        raise InputError(f"{name} must be finite and >= 0, got {b}")
+    return b
 
 
 def error_bound(design, *, r_max=0.0, dr_max=0.0, d_max=0.0, w_max=0.0, v_max=0.0, tol=1e-9):
@@ -424,7 +436,9 @@ class PaperBounds:
         The exact steady sup of each ``|e_i|``: ``|ramp_error| + error_bound``.
     state_ratio, error_ratio : float
         Paper over exact (``max_i``): how conservative the paper's bound is (it bounds the
-        Euclidean norm, which accounts for at most a factor sqrt(n) resp. sqrt(r)).
+        Euclidean norm, which accounts for at most a factor sqrt(n) resp. sqrt(r)); NaN when
+        the exact bound is zero (e.g. only ``r_max`` given: a constant reference leaves no
+        error) or infinite.
     """
 
     K: float
@@ -451,10 +465,15 @@ class PaperBounds:
                 f"D = {self.D:.4g}, E = {self.E:.4g}, D_hat = {self.D_hat:.4g}\n"
                 f"state (21): paper {self.state_paper:.4g}, "
                 f"exact max_i {np.max(self.state_exact):.4g}"
-                f" (ratio {self.state_ratio:.3g})\n"
+                f"{_ratio_text(self.state_ratio)}\n"
                 f"error (23): paper {self.error_paper:.4g}, "
                 f"exact max_i {np.max(self.error_exact):.4g}"
-                f" (ratio {self.error_ratio:.3g})")
+                f"{_ratio_text(self.error_ratio)}")
+
+
+def _ratio_text(ratio):
+    return (f" (ratio {ratio:.3g})" if np.isfinite(ratio)
+            else " (no ratio: the exact bound is zero or infinite)")
 
 
 def _ratio(paper, exact):
