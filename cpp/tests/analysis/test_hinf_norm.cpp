@@ -6,17 +6,19 @@
 #include <string>
 
 #include "check.hpp"
+#include "support.hpp"
 #include "minimax_track/analysis/frequency_response.hpp"
 #include "minimax_track/analysis/hinf_norm.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
+using mt_test::error_of;
+using mt_test::random_stable;
+using mt_test::scalar;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-Mat scalar(double v) { return Mat::Constant(1, 1, v); }
 
 // max sigma over a dense grid refined by golden section around the best grid point: a
 // lower bound of the norm accurate to ~1e-12 for smooth peaks (it brackets the maximum).
@@ -36,28 +38,6 @@ double dense_max(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {
     if (G.sigma_max(x1) > G.sigma_max(x2)) b = x2; else a = x1;
   }
   return std::max(sbest, G.sigma_max(0.5 * (a + b)));
-}
-
-Mat random_stable(int n, std::mt19937& gen, double radius) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  Mat A = Mat::NullaryExpr(n, n, [&] { return N(gen); });
-  return A * (radius / mt::spectral_radius(A));
-}
-
-Mat random(int r, int c, std::mt19937& gen) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  return Mat::NullaryExpr(r, c, [&] { return N(gen); });
-}
-
-template <class F>
-std::string error_of(F f, mt::ErrorCode* code = nullptr) {
-  try {
-    f();
-  } catch (const mt::Error& e) {
-    if (code) *code = e.code();
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
@@ -90,7 +70,7 @@ int main() {
     for (int trial = 0; trial < 20; ++trial) {
       const int n = 2 + trial % 9, m = 1 + trial % 3, p = 1 + (trial / 3) % 3;
       Mat A = random_stable(n, gen, 0.3 + 0.65 * (trial % 5) / 4.0);
-      Mat B = random(n, m, gen), C = random(p, n, gen), D = 0.2 * random(p, m, gen);
+      Mat B = mt_test::gaussian(n, m, gen), C = mt_test::gaussian(p, n, gen), D = 0.2 * mt_test::gaussian(p, m, gen);
       auto r = mt::hinf_norm(A, B, C, D);
       const double ref = dense_max(A, B, C, D);
       CHECK(r.norm >= ref * (1 - 2e-8));

@@ -4,20 +4,14 @@
 #include <random>
 
 #include "check.hpp"
+#include "support.hpp"
 #include "minimax_track/analysis/lti_response.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
+using mt_test::gaussian;
 
 namespace {
-
-Mat gaussian(long r, long c, std::mt19937& gen) {
-  std::normal_distribution<double> nd;
-  Mat M(r, c);
-  for (long i = 0; i < r; ++i)
-    for (long j = 0; j < c; ++j) M(i, j) = nd(gen);
-  return M;
-}
 
 // L (N p x N m): block (k, j) = D for k == j, C A^(k-j-1) B for k > j.
 Mat toeplitz(const Mat& A, const Mat& B, const Mat& C, const Mat& D, long N) {

@@ -6,24 +6,16 @@
 #include <string>
 
 #include "check.hpp"
+#include "support.hpp"
 #include "minimax_track/analysis/peak_gain.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
+using mt_test::error_of;
+using mt_test::random_stable;
+using mt_test::scalar;
 
 namespace {
-
-Mat scalar(double v) { return Mat::Constant(1, 1, v); }
-
-Mat random(int r, int c, std::mt19937& gen) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  return Mat::NullaryExpr(r, c, [&] { return N(gen); });
-}
-
-Mat random_stable(int n, std::mt19937& gen, double radius) {
-  Mat A = random(n, n, gen);
-  return A * (radius / mt::spectral_radius(A));
-}
 
 // sum_{k<terms} |C A^k B| + |D| by direct propagation: the reference for systems whose
 // terms after `terms` are below 1e-30 of the first.
@@ -43,17 +35,6 @@ bool brackets(const mt::PeakGain& g, const Mat& ref, double rtol) {
   return ((g.lower - slack).array() <= ref.array()).all() &&
          (ref.array() <= (g.upper + slack).array()).all() &&
          ((g.upper - g.lower).array() <= rtol * g.lower.array() + 1e-13 * ref.maxCoeff()).all();
-}
-
-template <class F>
-std::string error_of(F f, mt::ErrorCode* code = nullptr) {
-  try {
-    f();
-  } catch (const mt::Error& e) {
-    if (code) *code = e.code();
-    return e.what();
-  }
-  return "";
 }
 
 // max_k ||A^k||_2 / (K R^k) over k <= kmax: at most 1 when the bound holds.
@@ -76,7 +57,7 @@ int main() {
     std::mt19937 gen(3);
     Mat J(2, 2);
     J << 0.9, 5.0, 0.0, 0.9;
-    const Mat Q = Eigen::HouseholderQR<Mat>(random(4, 4, gen)).householderQ();
+    const Mat Q = Eigen::HouseholderQR<Mat>(mt_test::gaussian(4, 4, gen)).householderQ();
     const Mat normal = Q * Eigen::Vector4d(0.9, -0.5, 0.3, 0.0).asDiagonal() * Q.transpose();
     for (const Mat& A : {J, random_stable(6, gen, 0.9), normal}) {
       const double rho = mt::spectral_radius(A);
@@ -123,8 +104,8 @@ int main() {
   {
     std::mt19937 gen(7);
     for (int trial = 0; trial < 5; ++trial) {
-      const Mat A = random_stable(5, gen, 0.95), B = random(5, 3, gen), C = random(4, 5, gen),
-                D = random(4, 3, gen);
+      const Mat A = random_stable(5, gen, 0.95), B = mt_test::gaussian(5, 3, gen), C = mt_test::gaussian(4, 5, gen),
+                D = mt_test::gaussian(4, 3, gen);
       const Mat ref = brute_l1(A, B, C, D, 3000);  // 0.95^3000 ~ 1e-67
       const mt::PeakGain g = mt::peak_gain(A, B, C, D);
       CHECK(brackets(g, ref, 1e-9));
@@ -169,10 +150,10 @@ int main() {
     Mat A = Mat::Zero(6, 6);
     A.topLeftCorner(5, 5) = random_stable(5, gen, 0.9);
     A(5, 5) = 1.0;  // unreached: B and the coupling leave it alone
-    A.block(5, 0, 1, 5) = random(1, 5, gen);  // it sees the rest, nobody sees it
+    A.block(5, 0, 1, 5) = mt_test::gaussian(1, 5, gen);  // it sees the rest, nobody sees it
     Mat B = Mat::Zero(6, 2), C = Mat::Zero(3, 6);
-    B.topRows(5) = random(5, 2, gen);
-    C.leftCols(5) = random(3, 5, gen);
+    B.topRows(5) = mt_test::gaussian(5, 2, gen);
+    C.leftCols(5) = mt_test::gaussian(3, 5, gen);
     const mt::PeakGain ref = mt::peak_gain(A.topLeftCorner(5, 5), B.topRows(5), C.leftCols(5),
                                            Mat::Zero(3, 2));
     mt::Vec s(6);
@@ -190,12 +171,12 @@ int main() {
     std::mt19937 gen(5);
     Mat A = Mat::Zero(7, 7);
     A.topLeftCorner(4, 4) = random_stable(4, gen, 0.8);
-    A.block(0, 4, 4, 3) = random(4, 3, gen);  // the outer modes drive the stable ones
+    A.block(0, 4, 4, 3) = mt_test::gaussian(4, 3, gen);  // the outer modes drive the stable ones
     A(4, 4) = 1.0;
     A.block(5, 5, 2, 2) << std::cos(0.5), -std::sin(0.5), std::sin(0.5), std::cos(0.5);
-    Mat B = Mat::Zero(7, 2), C = random(2, 7, gen);
-    B.topRows(4) = random(4, 2, gen);
-    const Mat T = random(7, 7, gen) + 3.0 * Mat::Identity(7, 7), Ti = T.inverse();
+    Mat B = Mat::Zero(7, 2), C = mt_test::gaussian(2, 7, gen);
+    B.topRows(4) = mt_test::gaussian(4, 2, gen);
+    const Mat T = mt_test::gaussian(7, 7, gen) + 3.0 * Mat::Identity(7, 7), Ti = T.inverse();
     const mt::PeakGain ref = mt::peak_gain(A.topLeftCorner(4, 4), B.topRows(4),
                                            C.leftCols(4), Mat::Zero(2, 2));
     const mt::PeakGain g = mt::peak_gain(Ti * A * T, Ti * B, C * T, Mat::Zero(2, 2));

@@ -5,22 +5,16 @@
 #include <random>
 
 #include "check.hpp"
+#include "support.hpp"
 #include "minimax_track/analysis/hinf_norm.hpp"
 #include "minimax_track/analysis/lti_response.hpp"
 #include "minimax_track/analysis/worst_input.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
+using mt_test::gaussian;
 
 namespace {
-
-Mat gaussian(long r, long c, std::mt19937& gen) {
-  std::normal_distribution<double> nd;
-  Mat M(r, c);
-  for (long i = 0; i < r; ++i)
-    for (long j = 0; j < c; ++j) M(i, j) = nd(gen);
-  return M;
-}
 
 // ||L||_2 of the N-step convolution, column by column through lti_response (tested against
 // the Toeplitz matrix in test_lti_response), by a dense SVD.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "check.hpp"
+#include "support.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/stability.hpp"
 #include "minimax_track/riccati/dare.hpp"
@@ -13,9 +14,9 @@
 #include "minimax_track/riccati/stein.hpp"
 
 using mt::Mat;
+using mt_test::scalar;
 
 namespace {
-Mat scalar(double v) { return Mat::Constant(1, 1, v); }
 double rel(const Mat& a, const Mat& b) { return (a - b).norm() / b.norm(); }
 }  // namespace
 
