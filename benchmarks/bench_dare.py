@@ -84,7 +84,7 @@ def main(argv=None):
         cases.append((f"random n={n} m={n // 5} Q=I R=I", random_system(np, n, seed=n), False))
 
     solvers = {
-        "mt.dare": lambda A, B, Q, R: mt.dare(A, B, Q, R),
+        "mt.dare": lambda A, B, Q, R: mt.dare(A, B, Q, R)[0],
         "scipy": lambda A, B, Q, R: sl.solve_discrete_are(A, B, Q, R),
         "control": lambda A, B, Q, R: control.dare(A, B, Q, R)[0],
     }

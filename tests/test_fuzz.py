@@ -131,9 +131,10 @@ def test_fuzz_dare(sysm, data):
     Q = data.draw(st.one_of(st.just(psd(rng, n, data.draw(st.integers(0, n)))), matrix(n, n)))
     R = data.draw(st.one_of(st.just(np.eye(m)), st.just(np.diag(rng.uniform(-1, 1, m))),
                             st.just(np.zeros((m, m))), matrix(m, m)))
-    X = call(mt.dare, A, B, Q, R)
-    event("solved" if X is not None else "refused")
-    if X is not None:
+    out = call(mt.dare, A, B, Q, R)
+    event("solved" if out is not None else "refused")
+    if out is not None:
+        X = out[0]
         Q, R = np.asarray(Q), np.asarray(R)
         assert_verified_dare(A, np.asarray(B).real, 0.5 * (Q + Q.T).real, 0.5 * (R + R.T).real, X)
 
@@ -151,8 +152,12 @@ def test_fuzz_dlqr_dlqe(sysm, data):
     if out is not None:
         K, S, E = out
         assert max(abs(E), default=0.0) < 1
-        assert np.linalg.eigvalsh(S).min(initial=0.0) >= -1e-8 * max(np.abs(S).max(initial=0.0), 1e-300)
-        assert_verified_dare(A, np.asarray(B).real, Q, np.asarray(R).real, S)
+        R = np.asarray(R).real
+        # S >= 0 only for a definite cost; an indefinite R is solved anyway (with an
+        # IndefiniteCostWarning, as python-control does) and its S need not be.
+        if np.linalg.eigvalsh(0.5 * (R + R.T)).min(initial=1.0) > 0:
+            assert np.linalg.eigvalsh(S).min(initial=0.0) >= -1e-8 * max(np.abs(S).max(initial=0.0), 1e-300)
+        assert_verified_dare(A, np.asarray(B).real, Q, R, S)
     p = data.draw(st.integers(0, 3))
     C = data.draw(matrix(p, n))
     G = data.draw(matrix(n, data.draw(st.integers(0, 3))))

@@ -6,6 +6,7 @@ import pytest
 import scipy.linalg as sla
 
 import minimax_track as mt
+from minimax_track.errors import IndefiniteCostWarning
 
 # Agreement tolerance: both solvers are backward stable; the forward error of a DARE
 # solution is about cond * eps. The systems below are well conditioned (spectral radius
@@ -35,7 +36,7 @@ def test_dare_matches_scipy_and_control_definite(seed):
     rng = np.random.default_rng(1000 + seed)
     n, m = int(rng.integers(1, 25)), int(rng.integers(1, 6))
     A, B, Q, R = random_system(seed, n, m)
-    X = mt.dare(A, B, Q, R)
+    X = mt.dare(A, B, Q, R)[0]
     assert rel(X, sla.solve_discrete_are(A, B, Q, R)) < RTOL
     Xc, _, _ = control.dare(A, B, Q, R)
     assert rel(X, Xc) < RTOL
@@ -67,7 +68,7 @@ def test_dare_indefinite_weight_matches_scipy(seed):
 def test_dare_cross_term_matches_scipy():
     A, B, Q, R = random_system(7, 8, 3)
     S = 0.05 * np.random.default_rng(3).standard_normal((8, 3))
-    assert rel(mt.dare(A, B, Q, R, S), sla.solve_discrete_are(A, B, Q, R, s=S)) < RTOL
+    assert rel(mt.dare(A, B, Q, R, S)[0], sla.solve_discrete_are(A, B, Q, R, s=S)) < RTOL
 
 
 @pytest.mark.parametrize("seed", range(20))
@@ -146,6 +147,10 @@ def test_dare_bad_input(bad, match):
         mt.dare(**args)
 
 
-def test_dlqr_rejects_indefinite_R():
-    with pytest.raises(mt.InputError, match="R must be positive definite: lambda_min"):
-        mt.dlqr(np.eye(2), np.eye(2), np.eye(2), np.diag([1.0, -1.0]))
+def test_dlqr_indefinite_R_warns_then_refuses_a_missing_solution():
+    # python-control solves an indefinite cost without a word; mt warns and solves. Here the
+    # second channel's equation X = X - X^2 / (X - 1) + 1 has no real root (X^2 - X + 1 = 0),
+    # so after the warning there is nothing to return.
+    with pytest.warns(IndefiniteCostWarning, match="R must be positive definite: lambda_min"):
+        with pytest.raises(mt.NumericalError, match="no stabilising solution"):
+            mt.dlqr(np.eye(2), np.eye(2), np.eye(2), np.diag([1.0, -1.0]))

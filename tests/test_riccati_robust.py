@@ -34,7 +34,7 @@ def test_breakdown_at_start_is_solved_by_the_schur_fallback():
 
 def test_indefinite_R_breakdown_matches_scipy():
     A, B, Q, R = np.array([[3.0]]), np.array([[1.0, 1.0]]), np.array([[1.0]]), np.diag([1.0, -0.5])
-    X = mt.dare(A, B, Q, R)
+    X = mt.dare(A, B, Q, R)[0]
     Xs = sla.solve_discrete_are(A, B, Q, R)
     # scipy's QZ and our Schur method + Newton step are both backward stable on a
     # condition-~1 equation: agreement to 1e-13 leaves room for their different rounding.
@@ -51,7 +51,7 @@ def test_near_breakdown_loses_no_digits(delta):
     # X^2 + X - 9X - q - qX = 0  ->  X^2 - (8 + q) X - q = 0
     b = 8 + q
     exact = (b + np.sqrt(b * b + 4 * q)) / 2
-    X = mt.dare(3.0, 1.0, q, 1.0)[0, 0]
+    X = mt.dare(3.0, 1.0, q, 1.0)[0][0, 0]
     # The equation's own condition is ~1 (independent of delta), so 1e-14 relative is a
     # strict test: a solver that loses log10(1/delta) digits fails it.
     assert abs(X - exact) <= 1e-14 * exact
@@ -80,7 +80,7 @@ def test_stein_equation_without_inputs():
     rng = np.random.default_rng(5)
     A = rng.standard_normal((4, 4))
     A *= 0.8 / max(abs(np.linalg.eigvals(A)))
-    X = mt.dare(A, np.zeros((4, 0)), np.eye(4), np.zeros((0, 0)))
+    X = mt.dare(A, np.zeros((4, 0)), np.eye(4), np.zeros((0, 0)))[0]
     assert rel(X, sla.solve_discrete_lyapunov(A.T, np.eye(4))) < 1e-12
 
 

@@ -135,8 +135,9 @@ def as_real_array(value, name, what):
     raise InputError(f"{name} must be {what}, got {got} (dtype {arr.dtype}){hint}")
 
 
-def as_matrix(value, name, *, allow_none=False):
-    """A 2-D float64 array (a copy); scalars become 1 x 1, 1-D arrays become columns."""
+def as_matrix(value, name, *, allow_none=False, row=False):
+    """A 2-D float64 array (a copy); scalars become 1 x 1, 1-D arrays become columns, or
+    rows with ``row=True`` (python-control's reading of a 1-D C-like argument: one output)."""
     if value is None:
         if allow_none:
             return np.zeros((0, 0))
@@ -145,7 +146,7 @@ def as_matrix(value, name, *, allow_none=False):
     if arr.ndim == 0:
         arr = arr.reshape(1, 1)
     elif arr.ndim == 1:
-        arr = arr.reshape(-1, 1)
+        arr = arr.reshape(1, -1) if row else arr.reshape(-1, 1)
     elif arr.ndim != 2:
         raise InputError(f"{name} must be 2-D, got {arr.ndim}-D with shape {arr.shape}")
     return np.ascontiguousarray(arr)

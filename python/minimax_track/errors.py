@@ -40,6 +40,11 @@ class IllConditionedWarning(UserWarning):
     """A verified result of an ill-conditioned problem: some of its digits are not reliable."""
 
 
+class IndefiniteCostWarning(UserWarning):
+    """A quadratic cost that is not positive semidefinite, solved anyway (as python-control
+    does): the result solves its equation but need not minimise the cost."""
+
+
 class UnboundedWarning(UserWarning):
     """An l-infinity bound is infinite: the channel sees a mode on or outside the unit circle."""
 

@@ -25,6 +25,7 @@ from . import _core
 from .controller import gains_for
 from .errors import InputError
 from .plant import core_plant
+from .statespace_io import require_control
 
 #: Input groups of :func:`loop_channels`: the reference level ``r_k``, its increment
 #: ``dr_k = r_{k+1} - r_k``, the disturbance ``d``, its random walk ``w`` and the sensor
@@ -36,8 +37,57 @@ LOOP_INPUTS = ("r", "dr", "d", "w", "v")
 LOOP_OUTPUTS = ("e", "xe", "de", "u")
 
 
+def controller_matrices(plant, design, preview=0):
+    """``(A, B, C, D)`` of the controller alone (filter and law (17)), numpy arrays.
+
+    State ``zp_k`` (n + nd, the filter's prior estimate), input ``c_k = [y_k; r_{k+1};
+    r_k]`` (p + 2 r; with ``preview=Np`` the window's further references ``r_{k+2} ..
+    r_{k+1+Np}`` appended, the ``r_k`` columns then zero), output ``[ut_k; z_k]`` (m + n +
+    nd, ``z = [xhat; dhat]`` the updated estimate)::
+
+        z_k    = (I - L Ca) zp_k + L y_k
+        ut_k   = [-Kx, Kd] z_k + (Kr - KS2) r_{k+1} + KS2 r_k
+        zp_k+1 = Aa z_k + Ba ut_k
+
+    Parameters
+    ----------
+    plant, design : Plant, Design (or a stand-in without preview)
+    preview : int
+        Steps of preview Np (default 0: the paper's law).
+
+    Returns
+    -------
+    A : (n+nd, n+nd)
+    B : (n+nd, p + 2r + Np r)
+    C : (m + n + nd, n+nd)
+    D : (m + n + nd, p + 2r + Np r)
+    """
+    g = gains_for(plant, design, preview)
+    Np = int(g.preview)
+    Aa, Ba, Ca, L = np.array(g.Aa), np.array(g.Ba), np.array(g.Ca), np.array(g.L)
+    Kx, KS2, Kr, Kd = np.array(g.Kx), np.array(g.KS2), np.array(g.Kr), np.array(g.Kd)
+    na, p, r = Aa.shape[0], Ca.shape[0], Kr.shape[1]
+    nc = p + 2 * r + Np * r
+    # z = Zz zp + Zc c
+    Zz = np.eye(na) - L @ Ca
+    Zc = np.zeros((na, nc))
+    Zc[:, :p] = L
+    # ut = Kz z + the reference gains
+    Kz = np.hstack([-Kx, Kd])
+    Uz, Uc = Kz @ Zz, Kz @ Zc
+    if Np == 0:
+        Uc[:, p:p + r] += Kr - KS2
+        Uc[:, p + r:p + 2 * r] += KS2
+    else:  # the window gains on r_{k+1} .. r_{k+1+Np}, Kr folded in (as the controller's)
+        Kw = np.array(_core.preview_window_gains(g))
+        Uc[:, p:p + r] += Kw[:, :r]
+        Uc[:, p + 2 * r:] += Kw[:, r:]
+    return Aa @ Zz + Ba @ Uz, Aa @ Zc + Ba @ Uc, np.vstack([Uz, Zz]), np.vstack([Uc, Zc])
+
+
 def closed_loop_matrices(plant, design, preview=0):
-    """``(A, B, C, D)`` of the closed loop (see the module docstring), numpy arrays.
+    """``(A, B, C, D)`` of the closed loop (see the module docstring), numpy arrays: the
+    plant (1) closed by :func:`controller_matrices`.
 
     Parameters
     ----------
@@ -53,14 +103,12 @@ def closed_loop_matrices(plant, design, preview=0):
     D : (n + n + nd + m + r + p, 2r+2nd+nv + Np r)
     """
     pc = core_plant(plant)
-    g = gains_for(plant, design, preview)
-    Np = int(g.preview)
     A, Bp, G, Cr, Cm, H, V = (np.array(getattr(pc, k)) for k in "A B G Cr C H V".split())
-    Aa, Ba, Ca, L = np.array(g.Aa), np.array(g.Ba), np.array(g.Ca), np.array(g.L)
-    Kx, KS2, Kr, Kd = np.array(g.Kx), np.array(g.KS2), np.array(g.Kr), np.array(g.Kd)
+    Ak, Bk, Ck, Dk = controller_matrices(plant, design, preview)
     n, nd, m, r, p, nv = A.shape[0], G.shape[1], Bp.shape[1], Cr.shape[0], Cm.shape[0], V.shape[1]
     na = n + nd
     nq0 = 2 * r + 2 * nd + nv
+    Np = (Bk.shape[1] - p - 2 * r) // r
     nq = nq0 + Np * r
     # Input blocks: columns of q.
     i_r1, i_r0 = slice(0, r), slice(r, 2 * r)
@@ -72,30 +120,86 @@ def closed_loop_matrices(plant, design, preview=0):
     Yq[:, i_d] = H
     Yq[:, i_w] = H
     Yq[:, i_v] = V
-    # z = zp + L (y - Ca zp)
-    Zs = L @ Ys + np.hstack([np.zeros((na, n)), np.eye(na) - L @ Ca])
-    Zq = L @ Yq
-    # ut = Kz z + (Kr - KS2) r1 + KS2 r0
-    Kz = np.hstack([-Kx, Kd])
-    Us = Kz @ Zs
-    Uq = Kz @ Zq
-    if Np == 0:
-        Uq[:, i_r1] += Kr - KS2
-        Uq[:, i_r0] += KS2
-    else:  # the window gains on r_{k+1} .. r_{k+1+Np}, Kr folded in (as the controller's)
-        Kw = np.array(_core.preview_window_gains(g))
-        Uq[:, i_r1] += Kw[:, :r]
-        Uq[:, i_ahead] += Kw[:, r:]
+    # The controller's input c = [y; r1; r0; ahead] = Ms s + Mq q, its state zp = Pz s.
+    Ms = np.vstack([Ys, np.zeros((Bk.shape[1] - p, 2 * n + nd))])
+    Mq = np.zeros((Bk.shape[1], nq))
+    Mq[:p] = Yq
+    Mq[p:p + r, i_r1] = np.eye(r)
+    Mq[p + r:p + 2 * r, i_r0] = np.eye(r)
+    Mq[p + 2 * r:, i_ahead] = np.eye(Np * r)
+    Pz = np.hstack([np.zeros((na, n)), np.eye(na)])
+    # Its outputs ut (first m rows) and z: O = Os s + Oq q.
+    Os, Oq = Ck @ Pz + Dk @ Ms, Dk @ Mq
+    Us, Uq, Zs, Zq = Os[:m], Oq[:m], Os[m:], Oq[m:]
     # Next state.
-    Acl = np.vstack([np.hstack([A, np.zeros((n, na))]) + Bp @ Us, Aa @ Zs + Ba @ Us])
+    Acl = np.vstack([np.hstack([A, np.zeros((n, na))]) + Bp @ Us, Ak @ Pz + Bk @ Ms])
     Bx = Bp @ Uq
     Bx[:, i_d] += G
     Bx[:, i_w] += G
-    Bcl = np.vstack([Bx, Aa @ Zq + Ba @ Uq])
+    Bcl = np.vstack([Bx, Bk @ Mq])
     Xs = np.hstack([np.eye(n), np.zeros((n, na))])
     Ccl = np.vstack([Xs, Zs, Us, Cr @ Xs, Ys])
     Dcl = np.vstack([np.zeros((n, nq)), Zq, Uq, np.zeros((r, nq)), Yq])
     return Acl, Bcl, Ccl, Dcl
+
+
+def _names(prefix, k):
+    return [f"{prefix}[{i}]" for i in range(k)]
+
+
+def controller_statespace(design, plant=None, preview=0, estimates=False, dt=None):
+    """The controller (filter and law (17)) as a discrete-time ``control.StateSpace``.
+
+    The system of :func:`controller_matrices`: inputs ``y[i]`` (p), ``r_next[i]`` (r, the
+    reference r_{k+1}), ``r[i]`` (r, r_k) and with ``preview=Np`` ``r_ahead{j}[i]``
+    (r_{k+1+j}, j = 1..Np); output ``u[i]`` (m); states ``zp[i]`` (n + nd, the prior
+    estimate of ``[x; d]``, the simulator's ``xhat0`` at k = 0). Closing it around the plant
+    (``control.interconnect`` with :func:`minimax_track.statespace_io.plant_to_statespace`,
+    whose signal names match, or ``control.feedback`` with the sign +1: ``u`` is the
+    controller's output, not subtracted) gives the loop of :func:`minimax_track.simulate`.
+
+    Parameters
+    ----------
+    design : Design, or a stand-in with Kx, KS2, Kr, Kd, L (then ``plant`` is needed)
+    plant : Plant, optional
+        Default ``design.plant``.
+    preview : int
+        Steps of preview Np (default 0: the paper's law).
+    estimates : bool
+        Also output the updated estimates ``xhat[i]`` (n) and ``dhat[i]`` (nd) after ``u``.
+    dt : float or True, optional
+        Default the plant's sample time (True, unspecified, when it has none).
+
+    Returns
+    -------
+    control.StateSpace
+
+    Raises
+    ------
+    InputError
+        Without a plant, or on bad gains or ``preview``.
+    ImportError
+        When python-control is not installed.
+    """
+    if plant is None:
+        plant = getattr(design, "plant", None)
+        if plant is None:
+            raise InputError("controller_statespace needs the plant: design has no .plant, "
+                             "pass plant=")
+    control = require_control()
+    A, B, C, D = controller_matrices(plant, design, preview)
+    n, nd, m, p, r = plant.n, plant.nd, plant.m, plant.p, plant.r
+    if not estimates:
+        C, D = C[:m], D[:m]
+    Np = (B.shape[1] - p - 2 * r) // r
+    if dt is None:
+        dt = getattr(plant, "dt", None) or True
+    return control.StateSpace(
+        A, B, C, D, dt,
+        inputs=_names("y", p) + _names("r_next", r) + _names("r", r)
+        + [f"r_ahead{j}[{i}]" for j in range(1, Np + 1) for i in range(r)],
+        outputs=_names("u", m) + (_names("xhat", n) + _names("dhat", nd) if estimates else []),
+        states=_names("zp", n + nd))
 
 
 def closed_loop_statespace(plant, design, dt=None, preview=0):
@@ -106,8 +210,7 @@ def closed_loop_statespace(plant, design, dt=None, preview=0):
     ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``. ``dt`` defaults to the
     plant's sample time (True, "unspecified", when it has none).
     """
-    import control
-
+    control = require_control()
     pc = core_plant(plant)
     n, nd, m, r, p, nv = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0],
                           pc.C.shape[0], pc.V.shape[1])
@@ -116,16 +219,13 @@ def closed_loop_statespace(plant, design, dt=None, preview=0):
     if dt is None:
         dt = getattr(plant, "dt", None) or True
 
-    def names(prefix, k):
-        return [f"{prefix}[{i}]" for i in range(k)]
-
     return control.StateSpace(
         A, B, C, D, dt,
-        inputs=names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd) + names("v", nv)
+        inputs=_names("r_next", r) + _names("r", r) + _names("d", nd) + _names("w", nd) + _names("v", nv)
         + [f"r_ahead{j}[{i}]" for j in range(1, Np + 1) for i in range(r)],
-        outputs=names("x", n) + names("xhat", n) + names("dhat", nd) + names("u", m)
-        + names("yr", r) + names("y", p),
-        states=names("x", n) + names("zp", n + nd))
+        outputs=_names("x", n) + _names("xhat", n) + _names("dhat", nd) + _names("u", m)
+        + _names("yr", r) + _names("y", p),
+        states=_names("x", n) + _names("zp", n + nd))
 
 
 def loop_state_names(plant):

@@ -17,7 +17,8 @@ import numpy as np
 
 from . import _core
 from ._convert import as_matrix, core_options
-from .errors import IllConditionedWarning, InputError
+from .errors import IllConditionedWarning, IndefiniteCostWarning, InputError, NumericalError
+from .statespace_io import is_continuous, is_statespace, system_matrices
 
 #: Relative condition numbers above this warn: about cond * 1e-16 of the solution's relative
 #: accuracy is lost, so more than half of the 16 digits are then in doubt.
@@ -88,25 +89,180 @@ def solve_dare(A, B, Q, R, S=None, *, method="auto", max_iter=None, tol=None, re
     return res
 
 
-def dare(A, B, Q, R, S=None, *, method="auto"):
-    """Stabilising solution X (n, n) of the discrete algebraic Riccati equation.
-
-    Same equation and arguments as :func:`solve_dare`; this returns only ``X``, like
-    ``scipy.linalg.solve_discrete_are``.
-    """
-    return solve_dare(A, B, Q, R, S, method=method).X
+#: python-control's back-end names for ``method=`` (and its default None), accepted so that
+#: its calls run unchanged: each selects the core's automatic choice.
+_CONTROL_METHODS = {None: "auto", "scipy": "auto", "slycot": "auto"}
 
 
-def dlqr(A, B, Q, R, N=None):
-    """Discrete-time linear quadratic regulator, ``u = -K x``.
+def _method(method):
+    """The core's method name for ``method`` (python-control's names mapped to "auto")."""
+    return _CONTROL_METHODS[method] if method is None or method in ("scipy", "slycot") else method
+
+
+def _split(fname, args, names, weights, optional):
+    """python-control's calling forms: ``fname(sys, *weights[, *optional])``, the matrices
+    ``names`` then being the system's ``A``, ``B``, ``C`` in that order, or
+    ``fname(*names, *weights[, *optional])``. Returns (matrices, weights, optional or [])."""
+    forms = (f"{fname}({', '.join(names + weights)}[, {', '.join(optional)}]) or "
+             f"{fname}(sys, {', '.join(weights)}[, {', '.join(optional)}])")
+    if args and (is_statespace(args[0]) or hasattr(args[0], "dt")):  # a system, or an LTI one
+        A, B, C, _, dt = system_matrices(args[0])
+        if is_continuous(dt):
+            raise InputError(f"{fname} needs a discrete-time system, got a continuous-time one "
+                             "(dt = 0); discretise it first, e.g. with control.c2d")
+        mats, rest = (A, B, C)[:len(names)], args[1:]
+    else:
+        mats, rest = args[:len(names)], args[len(names):]
+    if len(mats) < len(names) or len(rest) not in (len(weights), len(weights) + len(optional)):
+        raise InputError(f"{fname} takes {forms}, got {len(args)} positional arguments")
+    return mats, rest[:len(weights)], list(rest[len(weights):])
+
+
+def _gain(A, B, R, S, X):
+    """``G = (R + B'XB)^-1 (B'XA + S')`` and ``eig(A - B G)`` of a verified stabilising X,
+    checked: rounding in G must not undo the stability the core certified."""
+    rhs = B.T @ X @ A
+    if S.size:
+        rhs = rhs + S.T
+    W = R + B.T @ X @ B
+    try:
+        G = np.linalg.solve(W, rhs) if B.shape[1] else np.zeros((0, A.shape[0]))
+    except np.linalg.LinAlgError:
+        G = np.full(rhs.shape, np.nan)
+    if not (np.all(np.isfinite(G)) and np.all(np.isfinite(B @ G))):
+        raise NumericalError("the gain (R + B'XB)^-1 (B'XA + S') of the verified Riccati solution "
+                             "is not finite: R + B'XB is singular or the products overflow "
+                             f"(max |X_ij| = {np.abs(X).max(initial=0.0):.3g})")
+    L = np.linalg.eigvals(A - B @ G)
+    radius = max(np.abs(L), default=0.0)
+    if not radius < 1:
+        raise NumericalError(f"the gain of the verified Riccati solution does not stabilise: "
+                             f"spectral radius of A - B G = {radius:.17g} (R + B'XB has condition "
+                             f"number {np.linalg.cond(W):.3g})")
+    return G, L
+
+
+def _generalized_residual(A, B, Q, R, S, E, X, G):
+    """Relative residual of ``A'XA - E'XE - (A'XB + S) G + Q`` (G the gain), as the core
+    measures the standard equation's: the residual over the sum of its terms' norms."""
+    AXA, EXE = A.T @ X @ A, E.T @ X @ E
+    cross = (A.T @ X @ B + (S if S.size else 0.0)) @ G
+    terms = np.linalg.norm(AXA) + np.linalg.norm(EXE) + np.linalg.norm(cross) + np.linalg.norm(Q)
+    return np.linalg.norm(AXA - EXE - cross + Q) / (terms if terms > 0 else 1.0)
+
+
+def _reduce_descriptor(A, B, E):
+    """``(E^-1 A, E^-1 B, E^-1)`` for a well-conditioned E; refused otherwise."""
+    n = A.shape[0]
+    E = as_matrix(E, "E")
+    if E.shape != (n, n) or B.shape[0] != n:
+        raise InputError(f"E must be {n} x {n} and B must have {n} rows (A is {A.shape[0]} x "
+                         f"{A.shape[1]}), got E {E.shape[0]} x {E.shape[1]} and B "
+                         f"{B.shape[0]} x {B.shape[1]}")
+    for name, M in (("A", A), ("B", B), ("E", E)):
+        if not np.all(np.isfinite(M)):
+            raise InputError(f"{name} has {int(np.sum(~np.isfinite(M)))} NaN or Inf entries")
+    cond = np.linalg.cond(E) if n else 1.0
+    # The reduction multiplies by E^-1: above CONDITION_WARNING more than half of the
+    # digits would be lost in it, whatever the solver does afterwards.
+    if not cond <= CONDITION_WARNING:
+        raise InputError(f"E must be well conditioned (condition number <= {CONDITION_WARNING:.0e}) "
+                         f"to be reduced to the standard equation, got {cond:.3g}; singular E "
+                         "(descriptor systems) are not supported")
+    Einv = np.linalg.inv(E)
+    return Einv @ A, Einv @ B, Einv, E
+
+
+def dare(A, B, Q, R=None, S=None, E=None, stabilizing=True, method=None):
+    """Solve the discrete algebraic Riccati equation, like ``control.dare``.
+
+    ``A'XA - E'XE - (A'XB + S)(B'XB + R)^-1 (B'XA + S') + Q = 0`` (E = I unless given);
+    R may be indefinite or singular. :func:`solve_dare` gives the solver's figures instead.
 
     Parameters
     ----------
     A : (n, n) array_like
     B : (n, m) array_like
+    Q : (n, n) array_like, symmetric
+    R : (m, m) array_like, symmetric, optional
+        Default the identity, as in python-control.
+    S : (n, m) array_like, optional
+        Cross weight.
+    E : (n, n) array_like, optional
+        Well-conditioned (condition number at most :data:`CONDITION_WARNING`): the equation
+        is reduced to the standard one in ``E'XE`` with ``E^-1 A``, ``E^-1 B``, and the
+        result is verified on the generalized equation itself.
+    stabilizing : bool
+        Only True (the stabilising solution) is supported; False raises InputError (the
+        core has no anti-stabilising solver; python-control needs slycot for it).
+    method : {None, "auto", "doubling", "schur", "scipy", "slycot"}
+        The core's solver (see :func:`solve_dare`); python-control's back-end names
+        ``"scipy"``, ``"slycot"`` and None mean ``"auto"``.
+
+    Returns
+    -------
+    X : (n, n) ndarray
+        Stabilising solution.
+    L : (n,) ndarray, complex
+        Closed-loop eigenvalues ``eig(A - B G)`` (generalized, with respect to E).
+    G : (m, n) ndarray
+        Gain ``(B'XB + R)^-1 (B'XA + S')``.
+
+    Raises
+    ------
+    InputError
+        Bad input, an unsupported option, or no stabilising solution because of modes it
+        names.
+    NumericalError
+        No verified stabilising solution.
+    """
+    if not isinstance(stabilizing, (bool, np.bool_)):
+        raise InputError(f"stabilizing must be a bool, got {stabilizing!r}")
+    if not stabilizing:
+        raise InputError("stabilizing=False (the anti-stabilising solution) is not supported: "
+                         "the core computes the stabilising solution only")
+    A, B, Q = as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q")
+    R = np.eye(B.shape[1]) if R is None else as_matrix(R, "R")
+    S = as_matrix(S, "S", allow_none=True)
+    if E is None:
+        X = solve_dare(A, B, Q, R, S, method=_method(method)).X
+        G, L = _gain(A, B, R, S, X)
+        return X, L, G
+    Ar, Br, Einv, E = _reduce_descriptor(A, B, E)
+    Y = solve_dare(Ar, Br, Q, R, S, method=_method(method)).X  # Y = E'XE
+    G, L = _gain(Ar, Br, R, S, Y)  # B'XB = Br'Y Br and B'XA = Br'Y Ar: the same gain
+    X = Einv.T @ Y @ Einv
+    X = 0.5 * (X + X.T)
+    residual = _generalized_residual(A, B, Q, R, S, E, X, G)
+    tol = _core.DareOptions().residual_tol  # the core's own acceptance threshold
+    if not residual <= tol:
+        raise NumericalError(f"the generalized Riccati solution failed verification: relative "
+                             f"residual {residual:.3g} > {tol:.3g} (E has condition number "
+                             f"{np.linalg.cond(E):.3g})")
+    return X, L, G
+
+
+def dlqr(*args, N=None, method=None):
+    """dlqr(A, B, Q, R[, N]) or dlqr(sys, Q, R[, N]): discrete-time LQR, ``u = -K x``.
+
+    Minimises ``sum x'Qx + u'Ru + 2 x'Nu``, like ``control.dlqr``. Where the cost is not
+    positive semidefinite (``Q`` or ``Q - N R^-1 N'`` indefinite, ``R`` not definite),
+    python-control solves anyway; so does this, after an
+    :class:`~minimax_track.IndefiniteCostWarning`: the result is then the stabilising
+    solution of the Riccati equation, which need not minimise the cost.
+
+    Parameters
+    ----------
+    A : (n, n) array_like
+    B : (n, m) array_like
+    sys : control.StateSpace, discrete time
+        Or any object with ``A``, ``B``, ``C``, ``D``, ``dt`` (``dt != 0``): stands for A, B.
     Q : (n, n) array_like, symmetric positive semidefinite
     R : (m, m) array_like, symmetric positive definite
-    N : (n, m) array_like, optional cross weight
+    N : (n, m) array_like, optional
+        Cross weight (positional or keyword).
+    method : {None, "auto", "doubling", "schur", "scipy", "slycot"}
+        See :func:`dare`.
 
     Returns
     -------
@@ -120,23 +276,47 @@ def dlqr(A, B, Q, R, N=None):
     Raises
     ------
     InputError
-        Bad input, or (A, B) not stabilisable / a unit-circle mode unseen by Q (named).
+        Bad input, a continuous-time system, or (A, B) not stabilisable / a unit-circle
+        mode unseen by Q (named).
     """
-    res = _core.dlqr(as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q"), as_matrix(R, "R"),
-                     as_matrix(N, "N", allow_none=True), _options())
-    _warn_if_ill_conditioned(res.dare, "the LQR Riccati equation")
-    return res.K, res.S, res.E
+    (A, B), (Q, R), extra = _split("dlqr", args, ["A", "B"], ["Q", "R"], ["N"])
+    if extra:
+        if N is not None:
+            raise InputError("dlqr got N both as a positional and as a keyword argument")
+        N = extra[0]
+    A, B, Q, R = as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q"), as_matrix(R, "R")
+    N = as_matrix(N, "N", allow_none=True)
+    opt = _options(method=_method(method))
+    try:
+        res = _core.dlqr(A, B, Q, R, N, opt)
+    except InputError as exc:
+        if getattr(exc, "code", None) != "not_definite":
+            raise
+        indefinite = str(exc)
+    else:
+        _warn_if_ill_conditioned(res.dare, "the LQR Riccati equation")
+        return res.K, res.S, res.E
+    # The core's definiteness test (one tolerance, in C++) decided; python-control would
+    # solve without a word, so warn and solve the equation as it stands.
+    warnings.warn(f"{indefinite}, as the LQR cost [Q N; N' R] needs; solving the Riccati "
+                  "equation anyway (as python-control does): its stabilising solution need not "
+                  "minimise the cost", IndefiniteCostWarning, stacklevel=2)
+    d = _core.solve_dare(A, B, Q, R, N, opt)
+    _warn_if_ill_conditioned(d, "the LQR Riccati equation")
+    K, E = _gain(A, B, R, N, d.X)
+    return K, d.X, E
 
 
-def _kalman(A, G, C, QN, RN):
-    res = _core.dlqe(as_matrix(A, "A"), as_matrix(G, "G"), as_matrix(C, "C"),
-                     as_matrix(QN, "QN"), as_matrix(RN, "RN"), _options())
+def _kalman(A, G, C, QN, RN, method=None):
+    res = _core.dlqe(as_matrix(A, "A"), as_matrix(G, "G"), as_matrix(C, "C", row=True),
+                     as_matrix(QN, "QN"), as_matrix(RN, "RN"), _options(method=_method(method)))
     _warn_if_ill_conditioned(res.dare, "the filter Riccati equation")
     return res
 
 
-def dlqe(A, G, C, QN, RN):
-    """Steady-state Kalman predictor gain, like ``control.dlqe``.
+def dlqe(*args, method=None):
+    """dlqe(A, G, C, QN, RN) or dlqe(sys, QN, RN): steady-state Kalman predictor gain, like
+    ``control.dlqe``.
 
     For ``x+ = A x + B u + G w``, ``y = C x + v``, ``E{ww'} = QN``, ``E{vv'} = RN``, the
     estimator ``xe+ = A xe + B u + L (y - C xe)``.
@@ -146,8 +326,14 @@ def dlqe(A, G, C, QN, RN):
     A : (n, n) array_like
     G : (n, q) array_like
     C : (p, n) array_like
+        A 1-D array is one row (one output), as in python-control.
+    sys : control.StateSpace, discrete time
+        Or any object with ``A``, ``B``, ``C``, ``D``, ``dt`` (``dt != 0``): stands for A,
+        G, C with **G = sys.B**, python-control's reading.
     QN : (q, q) array_like, symmetric positive semidefinite
     RN : (p, p) array_like, symmetric positive definite
+    method : {None, "auto", "doubling", "schur", "scipy", "slycot"}
+        See :func:`dare`.
 
     Returns
     -------
@@ -161,10 +347,14 @@ def dlqe(A, G, C, QN, RN):
     Raises
     ------
     InputError
-        Bad input, or no stabilising filter because of undetectable or unexcited modes
-        (named).
+        Bad input, a continuous-time system, a cross covariance NN (not supported, nor by
+        python-control), or no stabilising filter because of undetectable or unexcited
+        modes (named).
     """
-    res = _kalman(A, G, C, QN, RN)
+    (A, G, C), (QN, RN), extra = _split("dlqe", args, ["A", "G", "C"], ["QN", "RN"], ["NN"])
+    if extra:
+        raise InputError("the cross covariance NN of dlqe is not supported (nor by python-control)")
+    res = _kalman(A, G, C, QN, RN, method)
     return res.L, res.P, res.E
 
 
