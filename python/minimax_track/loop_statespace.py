@@ -16,7 +16,10 @@ r_{k+2}; ..; r_{k+1+Np}]``, the ``r_k`` columns then zero) and the law is the pr
 This is the same loop as :func:`minimax_track.simulate.simulate` (without an earth-frame
 rotation or a nonlinear model) as a matrix quadruple, for analysis (poles, frequency
 responses) and to check the simulator against ``control.forced_response``; the
-simulator's own loop is in C++ (``cpp/``), not here.
+simulator's own loop is in C++ (``cpp/``), not here. The loop is built as the plant closed
+by the controller alone (:func:`controller_matrices`), which
+:func:`controller_statespace` gives as a ``control.StateSpace`` for python-control's
+``interconnect`` and ``feedback``.
 """
 
 import numpy as np

@@ -9,6 +9,13 @@ returned. A failure raises :class:`minimax_track.DesignError`: an
 unit-circle mode is missed by the weight, a :class:`~minimax_track.NumericalError`
 otherwise. An ill-conditioned equation (relative condition number above
 ``CONDITION_WARNING``) warns with :class:`~minimax_track.IllConditionedWarning`.
+
+The calling conventions are python-control's: ``dare(A, B, Q, R, S, E, stabilizing,
+method) -> (X, L, G)``, ``dlqr(A, B, Q, R[, N])`` or ``dlqr(sys, Q, R[, N]) -> (K, S, E)``,
+``dlqe(A, G, C, QN, RN)`` or ``dlqe(sys, QN, RN) -> (L, P, E)``, a system being any object
+with ``A``, ``B``, ``C``, ``D``, ``dt`` (a discrete-time ``control.StateSpace``). Scalars
+are 1 x 1; a 1-D array is a row for C (one output), as in python-control, and a column for
+B, G, N and S (one input). :func:`solve_dare` gives the solver's figures.
 """
 
 import warnings
