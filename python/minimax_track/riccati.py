@@ -89,11 +89,16 @@ def solve_dare(A, B, Q, R, S=None, *, method="auto", max_iter=None, tol=None, re
     NumericalError
         No verified stabilising solution (code ``"no_solution"`` when none exists).
     """
-    res = _core.solve_dare(as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q"),
-                           as_matrix(R, "R"), as_matrix(S, "S", allow_none=True),
-                           _options(max_iter, tol, residual_tol, method))
+    res = _solve(A, B, Q, R, S, _options(max_iter, tol, residual_tol, method))
     _warn_if_ill_conditioned(res, "the Riccati equation")
     return res
+
+
+def _solve(A, B, Q, R, S, opt):
+    """The core's DARE solve, without the condition warning (its callers warn, so that the
+    warning points at the user's line)."""
+    return _core.solve_dare(as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q"),
+                            as_matrix(R, "R"), as_matrix(S, "S", allow_none=True), opt)
 
 
 #: python-control's back-end names for ``method=`` (and its default None), accepted so that
@@ -231,12 +236,16 @@ def dare(A, B, Q, R=None, S=None, E=None, stabilizing=True, method=None):
     A, B, Q = as_matrix(A, "A"), as_matrix(B, "B"), as_matrix(Q, "Q")
     R = np.eye(B.shape[1]) if R is None else as_matrix(R, "R")
     S = as_matrix(S, "S", allow_none=True)
+    opt = _options(method=_method(method))
     if E is None:
-        X = solve_dare(A, B, Q, R, S, method=_method(method)).X
-        G, L = _gain(A, B, R, S, X)
-        return X, L, G
+        res = _solve(A, B, Q, R, S, opt)
+        _warn_if_ill_conditioned(res, "the Riccati equation")
+        G, L = _gain(A, B, R, S, res.X)
+        return res.X, L, G
     Ar, Br, Einv, E = _reduce_descriptor(A, B, E)
-    Y = solve_dare(Ar, Br, Q, R, S, method=_method(method)).X  # Y = E'XE
+    res = _solve(Ar, Br, Q, R, S, opt)
+    _warn_if_ill_conditioned(res, "the Riccati equation")
+    Y = res.X  # Y = E'XE
     G, L = _gain(Ar, Br, R, S, Y)  # B'XB = Br'Y Br and B'XA = Br'Y Ar: the same gain
     X = Einv.T @ Y @ Einv
     X = 0.5 * (X + X.T)
@@ -308,7 +317,7 @@ def dlqr(*args, N=None, method=None):
     warnings.warn(f"{indefinite}, as the LQR cost [Q N; N' R] needs; solving the Riccati "
                   "equation anyway (as python-control does): its stabilising solution need not "
                   "minimise the cost", IndefiniteCostWarning, stacklevel=2)
-    d = _core.solve_dare(A, B, Q, R, N, opt)
+    d = _solve(A, B, Q, R, N, opt)
     _warn_if_ill_conditioned(d, "the LQR Riccati equation")
     K, E = _gain(A, B, R, N, d.X)
     return K, d.X, E
