@@ -171,12 +171,13 @@ def test_dlqr_definite_cost_does_not_warn():
 
 def test_dlqr_refuses_bad_systems_and_forms():
     A, B, C, Q, R, N, _ = problem(7)
-    with pytest.raises(mt.InputError, match=r"discrete-time system, got a continuous-time one \(dt = 0\)"):
+    with pytest.raises(mt.InputError,
+                       match=r"discrete-time system, got a continuous-time one \(dt = 0\)"):
         mt.dlqr(control.ss(A, B, C, 0), Q, R)
     with pytest.raises(mt.InputError, match="state-space system .* got TransferFunction"):
         mt.dlqr(control.tf([1.0], [1.0, 0.5], True), 1.0, 1.0)
-    with pytest.raises(mt.InputError, match=r"dlqr takes dlqr\(A, B, Q, R\[, N\]\) or dlqr\(sys, Q, R\[, N\]\), "
-                                            "got 3 positional"):
+    with pytest.raises(mt.InputError, match=r"dlqr takes dlqr\(A, B, Q, R\[, N\]\) or "
+                                            r"dlqr\(sys, Q, R\[, N\]\), got 3 positional"):
         mt.dlqr(A, B, Q)
     with pytest.raises(mt.InputError, match="got 5 positional"):
         mt.dlqr(control.ss(A, B, C, 0, True), Q, R, N, N)

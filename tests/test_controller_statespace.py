@@ -106,9 +106,11 @@ def test_plant_statespace_all_signals_are_equation_1():
     assert sys_.dt is True
     rng = np.random.default_rng(3)
     x, u = rng.standard_normal(plant.n), rng.standard_normal(plant.m)
-    d, w, v = rng.standard_normal(plant.nd), rng.standard_normal(plant.nd), rng.standard_normal(plant.nv)
+    d, w = rng.standard_normal(plant.nd), rng.standard_normal(plant.nd)
+    v = rng.standard_normal(plant.nv)
     q = np.concatenate([u, d, w, v])
-    np.testing.assert_allclose(sys_.A @ x + sys_.B @ q, plant.A @ x + plant.B @ u + plant.G @ (d + w),
+    np.testing.assert_allclose(sys_.A @ x + sys_.B @ q,
+                               plant.A @ x + plant.B @ u + plant.G @ (d + w),
                                rtol=1e-14, atol=1e-14)
     out = sys_.C @ x + sys_.D @ q
     np.testing.assert_allclose(out, np.concatenate([plant.C @ x + plant.H @ (d + w) + plant.V @ v,
@@ -148,7 +150,8 @@ def test_controller_statespace_of_a_stand_in_needs_the_plant():
 def loop_signals(plant, N=300, seed=0, reference=True):
     rng = np.random.default_rng(seed)
     r = np.cumsum(rng.standard_normal((N + 1, plant.r)), axis=0) * reference
-    return dict(r=r, d=rng.standard_normal((N, plant.nd)), w=0.1 * rng.standard_normal((N, plant.nd)),
+    return dict(r=r, d=rng.standard_normal((N, plant.nd)),
+                w=0.1 * rng.standard_normal((N, plant.nd)),
                 v=0.1 * rng.standard_normal((N, plant.nv)), x0=rng.standard_normal(plant.n),
                 xhat0=rng.standard_normal(plant.n + plant.nd))
 
@@ -165,7 +168,8 @@ def test_interconnect_closes_the_loop_of_simulate():
     P = plant_to_statespace(plant, inputs=("u", "d", "w", "v"), outputs=("y", "yr"))
     K = controller_statespace(des, estimates=True)
     n, nd, m, p, r = plant.n, plant.nd, plant.m, plant.p, plant.r
-    inputs = names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd) + names("v", plant.nv)
+    inputs = (names("r_next", r) + names("r", r) + names("d", nd) + names("w", nd)
+              + names("v", plant.nv))
     outputs = names("yr", r) + names("u", m) + names("y", p) + names("xhat", n) + names("dhat", nd)
     # Signals with the same name are connected: y (plant -> controller), u (controller -> plant).
     loop = control.interconnect([P, K], inplist=inputs, outlist=outputs, inputs=inputs,

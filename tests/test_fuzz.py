@@ -156,7 +156,8 @@ def test_fuzz_dlqr_dlqe(sysm, data):
         # S >= 0 only for a definite cost; an indefinite R is solved anyway (with an
         # IndefiniteCostWarning, as python-control does) and its S need not be.
         if np.linalg.eigvalsh(0.5 * (R + R.T)).min(initial=1.0) > 0:
-            assert np.linalg.eigvalsh(S).min(initial=0.0) >= -1e-8 * max(np.abs(S).max(initial=0.0), 1e-300)
+            scale = max(np.abs(S).max(initial=0.0), 1e-300)
+            assert np.linalg.eigvalsh(S).min(initial=0.0) >= -1e-8 * scale
         assert_verified_dare(A, np.asarray(B).real, Q, R, S)
     p = data.draw(st.integers(0, 3))
     C = data.draw(matrix(p, n))

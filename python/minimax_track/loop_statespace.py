@@ -224,7 +224,8 @@ def closed_loop_statespace(plant, design, dt=None, preview=0):
 
     return control.StateSpace(
         A, B, C, D, dt,
-        inputs=_names("r_next", r) + _names("r", r) + _names("d", nd) + _names("w", nd) + _names("v", nv)
+        inputs=_names("r_next", r) + _names("r", r) + _names("d", nd) + _names("w", nd)
+        + _names("v", nv)
         + [f"r_ahead{j}[{i}]" for j in range(1, Np + 1) for i in range(r)],
         outputs=_names("x", n) + _names("xhat", n) + _names("dhat", nd) + _names("u", m)
         + _names("yr", r) + _names("y", p),

@@ -178,9 +178,9 @@ def _reduce_descriptor(A, B, E):
     # The reduction multiplies by E^-1: above CONDITION_WARNING more than half of the
     # digits would be lost in it, whatever the solver does afterwards.
     if not cond <= CONDITION_WARNING:
-        raise InputError(f"E must be well conditioned (condition number <= {CONDITION_WARNING:.0e}) "
-                         f"to be reduced to the standard equation, got {cond:.3g}; singular E "
-                         "(descriptor systems) are not supported")
+        raise InputError("E must be well conditioned (condition number <= "
+                         f"{CONDITION_WARNING:.0e}) to be reduced to the standard equation, "
+                         f"got {cond:.3g}; singular E (descriptor systems) are not supported")
     Einv = np.linalg.inv(E)
     return Einv @ A, Einv @ B, Einv, E
 

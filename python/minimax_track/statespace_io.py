@@ -34,7 +34,8 @@ def require_control():
     try:
         import control
     except ImportError:
-        raise ImportError('this needs python-control: pip install "minimax_track[control]"') from None
+        raise ImportError(
+            'this needs python-control: pip install "minimax_track[control]"') from None
     return control
 
 
@@ -194,7 +195,8 @@ def plant_to_statespace(plant, inputs=("u",), outputs=("y",)):
     ImportError
         When python-control is not installed.
     """
-    for name, given, known in (("inputs", inputs, PLANT_INPUTS), ("outputs", outputs, PLANT_OUTPUTS)):
+    for name, given, known in (("inputs", inputs, PLANT_INPUTS),
+                               ("outputs", outputs, PLANT_OUTPUTS)):
         bad = [g for g in given if g not in known] if not isinstance(given, str) else [given]
         if bad or not given:
             raise InputError(f"{name} must be a non-empty sequence of {known}, got {given!r}")
