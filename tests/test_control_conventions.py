@@ -240,4 +240,4 @@ def test_import_and_riccati_work_without_control(tmp_path):
         "except ImportError as e:\n"
         "    print(e)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == 'this needs python-control: pip install "minimax_track[control]"'
+    assert out.stdout.strip() == 'Plant.to_statespace needs control: pip install "minimax_track[control]"'

@@ -210,3 +210,20 @@ def test_feedback_closes_the_regulator_loop_of_simulate():
                                    X0=np.concatenate([s["x0"], s["xhat0"]]))
     close(resp.outputs.reshape(p, N).T, sim.y, "y")
     close(resp.states[:plant.n].T, sim.x[:N], "x")
+
+
+def test_methods_on_plant_and_design():
+    # The methods are the module functions (one implementation each).
+    sys = system()
+    p1 = mt.Plant.from_statespace(sys, G=sys.B)
+    p2 = plant_from_statespace(sys, G=sys.B)
+    for name in ("A", "B", "G", "Cr", "C", "H", "V"):
+        np.testing.assert_array_equal(getattr(p1, name), getattr(p2, name))
+    a, b = p1.to_statespace(), plant_to_statespace(p1)
+    np.testing.assert_array_equal(a.A, b.A)
+    assert a.input_labels == b.input_labels and a.output_labels == b.output_labels
+    design = real_design(small_plant(seed=3))
+    k1, k2 = design.controller_statespace(preview=2), controller_statespace(design, preview=2)
+    for name in ("A", "B", "C", "D"):
+        np.testing.assert_array_equal(getattr(k1, name), getattr(k2, name))
+    assert k1.input_labels == k2.input_labels

@@ -23,14 +23,14 @@ import os as _os
 if _os.environ.get("MINIMAX_TRACK_CORE_DIR"):
     __path__.insert(0, _os.environ["MINIMAX_TRACK_CORE_DIR"])
 
-from .errors import (DesignError, IllConditionedWarning, InfeasibleError, InputError,  # noqa: E402
-                     NumericalError, UnboundedWarning)
+from .errors import (DesignError, IllConditionedWarning, IndefiniteCostWarning,  # noqa: E402
+                     InfeasibleError, InputError, NumericalError, UnboundedWarning)
 from . import signals  # noqa: E402
 from .bounds import (LoopPeakGains, PaperBounds, decay_bound, error_bound,  # noqa: E402
                      loop_peak_gains, paper_bounds, peak_gain, ramp_error)
 from .controller import Controller  # noqa: E402
 from .design import Design, Weights, design  # noqa: E402
-from .loop_statespace import closed_loop_statespace  # noqa: E402
+from .loop_statespace import closed_loop_statespace, controller_statespace  # noqa: E402
 from .metrics import Metrics, tracking_metrics  # noqa: E402
 from .monte_carlo import MonteCarloResult, monte_carlo  # noqa: E402
 from .norms import hinf_norm, sigma_max_response  # noqa: E402
@@ -53,7 +53,7 @@ __all__ = [
     # simulation of the closed loop, its metrics, and the loop as an LTI system
     "simulate", "SimulationResult", "monte_carlo", "MonteCarloResult",
     "tracking_metrics", "Metrics", "release_buffers", "buffer_pool_bytes",
-    "closed_loop_statespace",
+    "closed_loop_statespace", "controller_statespace",
     # preview tracking: the optimal law when the reference is known ahead (ERRATA E9)
     "preview_gains", "preview_reach", "PreviewGains",
     # analysis: the H-infinity norm and singular-value response of a discrete-time system;
@@ -67,5 +67,5 @@ __all__ = [
     "signals", "GaussianNoise", "UniformNoise", "EarthFrame", "realisation_seed",
     # errors and warnings
     "DesignError", "InputError", "NumericalError", "InfeasibleError", "IllConditionedWarning",
-    "UnboundedWarning",
+    "UnboundedWarning", "IndefiniteCostWarning",
 ]

@@ -129,6 +129,16 @@ class Design:
         ``r_{k+1..k+1+Np}`` (ERRATA E9; :func:`minimax_track.preview.preview_gains`)."""
         return Controller(self.plant, self, preview=preview)
 
+    def controller_statespace(self, preview=0, estimates=False, dt=None):
+        """The controller itself (the filter and law (17)) as a discrete
+        ``control.StateSpace``: inputs ``y`` (p), ``r_next`` (r), ``r`` (r) (and, with
+        ``preview=Np``, the window ``r_ahead1 .. r_aheadNp``), output ``u`` (m; with
+        ``estimates=True`` also ``xhat``, ``dhat``), for python-control's ``feedback``,
+        ``interconnect`` and responses. Needs python-control. See
+        :func:`minimax_track.loop_statespace.controller_statespace`."""
+        from .loop_statespace import controller_statespace
+        return controller_statespace(self, preview=preview, estimates=estimates, dt=dt)
+
     def preview_gains(self, Np):
         """The preview law's gains for a window of ``Np`` future references: ``Kp`` (Np, m, r),
         the ramp tail's ``Ka``, ``Kb`` and the reach. See

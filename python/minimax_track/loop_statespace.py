@@ -25,10 +25,10 @@ by the controller alone (:func:`controller_matrices`), which
 import numpy as np
 
 from . import _core
+from ._extras import require
 from .controller import gains_for
 from .errors import InputError
 from .plant import core_plant
-from .statespace_io import require_control
 
 #: Input groups of :func:`loop_channels`: the reference level ``r_k``, its increment
 #: ``dr_k = r_{k+1} - r_k``, the disturbance ``d``, its random walk ``w`` and the sensor
@@ -189,7 +189,7 @@ def controller_statespace(design, plant=None, preview=0, estimates=False, dt=Non
         if plant is None:
             raise InputError("controller_statespace needs the plant: design has no .plant, "
                              "pass plant=")
-    control = require_control()
+    control = require("control", what="controller_statespace")
     A, B, C, D = controller_matrices(plant, design, preview)
     n, nd, m, p, r = plant.n, plant.nd, plant.m, plant.p, plant.r
     if not estimates:
@@ -213,7 +213,7 @@ def closed_loop_statespace(plant, design, dt=None, preview=0):
     ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``. ``dt`` defaults to the
     plant's sample time (True, "unspecified", when it has none).
     """
-    control = require_control()
+    control = require("control", what="closed_loop_statespace")
     pc = core_plant(plant)
     n, nd, m, r, p, nv = (pc.A.shape[0], pc.G.shape[1], pc.B.shape[1], pc.Cr.shape[0],
                           pc.C.shape[0], pc.V.shape[1])

@@ -166,6 +166,34 @@ class Plant:
         """Number of measurement-noise inputs."""
         return self._core.V.shape[1]
 
+    @classmethod
+    def from_statespace(cls, sys, G=None, Cr=None, H=None, V=None, dt=None, state_names=None):
+        """The plant of (1) from a discrete (or, with ``dt=``, continuous: zero-order hold)
+        system ``x' = A x + B u, y = C x`` such as a ``control.StateSpace``; ``G`` is
+        required, ``Cr`` defaults to ``C``, ``H`` to zero, ``V`` to the identity. See
+        :func:`minimax_track.statespace_io.plant_from_statespace`.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import minimax_track as mt
+        >>> from types import SimpleNamespace
+        >>> sys = SimpleNamespace(A=np.array([[1.0, 0.1], [0, 1]]), B=np.array([[0.005], [0.1]]),
+        ...                       C=np.eye(2), D=np.zeros((2, 1)), dt=0.1)
+        >>> mt.Plant.from_statespace(sys, G=sys.B, Cr=[[1, 0]])
+        Plant(n=2, m=1, nd=1, r=1, p=2, nv=2, dt=0.1)
+        """
+        from .statespace_io import plant_from_statespace
+        return plant_from_statespace(sys, G=G, Cr=Cr, H=H, V=V, dt=dt, state_names=state_names)
+
+    def to_statespace(self, inputs=("u",), outputs=("y",)):
+        """This plant as a discrete ``control.StateSpace`` from the input groups ``inputs``
+        (of ``"u", "d", "w", "v"``) to the output groups ``outputs`` (``"y"``, ``"yr"``),
+        with labelled signals. Needs python-control. See
+        :func:`minimax_track.statespace_io.plant_to_statespace`."""
+        from .statespace_io import plant_to_statespace
+        return plant_to_statespace(self, inputs=inputs, outputs=outputs)
+
     def __repr__(self):
         return (f"Plant(n={self.n}, m={self.m}, nd={self.nd}, r={self.r}, p={self.p}, "
                 f"nv={self.nv}, dt={self.dt})")

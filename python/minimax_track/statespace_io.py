@@ -14,6 +14,7 @@ it when called and raise ImportError (one line, how to install it) when it is mi
 import numpy as np
 
 from ._convert import as_float, as_matrix
+from ._extras import require
 from .errors import InputError
 
 #: The attributes that make an object a state-space system here.
@@ -26,17 +27,6 @@ PLANT_INPUTS = ("u", "d", "w", "v")
 #: Output groups of :func:`plant_to_statespace`: the measurement ``y`` and the tracking
 #: output ``yr``.
 PLANT_OUTPUTS = ("y", "yr")
-
-
-def require_control():
-    """python-control, imported; ImportError with the install hint when it is missing."""
-    # TODO: use _extras.require
-    try:
-        import control
-    except ImportError:
-        raise ImportError(
-            'this needs python-control: pip install "minimax_track[control]"') from None
-    return control
 
 
 def is_statespace(obj):
@@ -78,12 +68,12 @@ def _labels(sys, attr):
 def _zoh(A, B, dt):
     """Zero-order-hold discretisation ``(expm(A dt), int_0^dt expm(A s) ds B)`` by the block
     exponential of ``[[A, B], [0, 0]] dt`` (Van Loan), as scipy.signal.cont2discrete does."""
-    import scipy.linalg
-
+    linalg = require("scipy.linalg", extra="control",
+                     what="Plant.from_statespace of a continuous system")
     n, k = B.shape
     M = np.zeros((n + k, n + k))
     M[:n, :n], M[:n, n:] = A * dt, B * dt
-    E = scipy.linalg.expm(M)
+    E = linalg.expm(M)
     return E[:n, :n], E[:n, n:]
 
 
@@ -200,7 +190,7 @@ def plant_to_statespace(plant, inputs=("u",), outputs=("y",)):
         bad = [g for g in given if g not in known] if not isinstance(given, str) else [given]
         if bad or not given:
             raise InputError(f"{name} must be a non-empty sequence of {known}, got {given!r}")
-    control = require_control()
+    control = require("control", what="Plant.to_statespace")
     width = {"u": plant.m, "d": plant.nd, "w": plant.nd, "v": plant.nv}
     height = {"y": plant.p, "yr": plant.r}
     B_of = {"u": plant.B, "d": plant.G, "w": plant.G, "v": np.zeros((plant.n, plant.nv))}
