@@ -104,3 +104,16 @@ def test_study_missing_module(monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "minimax_track.study", None)  # import fails
     assert cli.main(["study", "x.toml"]) == 2
     assert "not available" in capsys.readouterr().err
+
+
+def test_missing_extra_is_one_line(monkeypatch, tmp_path, capsys):
+    # matplotlib hidden: the quadrotor job with plots says which extra to install, in one
+    # line on stderr, and exits 2 (no traceback).
+    for name in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    rc = cli.main(["quadrotor", "--out", str(tmp_path), "--duration", "1", "--no-nonlinear",
+                   "--no-variants", "--no-guarantees", "--no-preview", "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1
+    assert err[0].startswith("minimax-track: ") and 'pip install "minimax_track[plot]"' in err[0]

@@ -132,9 +132,10 @@ def cmd_study(argv):
     try:
         from .study import cli as study_cli
     except ImportError as exc:
-        print(f"minimax-track study: the parameter-study module is not available "
-              f"(minimax_track.study.cli: {exc}). Install the extras with "
-              f"pip install 'minimax_track[study]'.", file=sys.stderr)
+        from ._extras import friendly_missing
+        print("minimax-track study: " + (friendly_missing(exc) or
+              f"the parameter-study module is not available (minimax_track.study.cli: {exc}). "
+              "Install the extras with pip install 'minimax_track[study]'."), file=sys.stderr)
         return 2
     rc = study_cli.main(list(argv))
     return 0 if rc is None else int(rc)
@@ -200,7 +201,15 @@ def main(argv=None):
     if args.seed < 0:
         print(f"minimax-track quadrotor: --seed must be >= 0, got {args.seed}", file=sys.stderr)
         return 2
-    return args.func(args)
+    try:
+        return args.func(args)
+    except ImportError as exc:  # a missing optional extra: one line, not a traceback
+        from ._extras import friendly_missing
+        line = friendly_missing(exc)
+        if line is None:
+            raise
+        print(f"minimax-track: {line}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover
