@@ -31,6 +31,14 @@ class Weights:
         Covariance of ``v``; ``V Qv V'`` must be positive definite.
     Qx : (n, n) array_like, optional
         Extra state process noise for the filter (not in the paper; default zero).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> w = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> w.Rd.shape
+    (2, 2)
     """
 
     def __init__(self, Ru, Rd, Q2, Qw, Qv, Qx=None):
@@ -320,6 +328,20 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
         A solver failed or a result failed verification.
     InfeasibleError
         No feasible gamma (or the given gamma is infeasible); the message names the condition.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt)
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> round(design.gamma, 4), bool(design.report["l2_gain"]["ok"])
+    (1.4262, True)
+    >>> design.Kx.shape, design.Kr.shape, design.Kd.shape, design.KS2.shape
+    ((1, 2), (1, 1), (1, 1), (1, 1))
     """
     if not hasattr(plant, "_core"):
         raise InputError(f"plant must be a minimax_track.Plant, got {type(plant).__name__}")

@@ -183,6 +183,19 @@ def controller_statespace(design, plant=None, preview=0, estimates=False, dt=Non
         Without a plant, or on bad gains or ``preview``.
     ImportError
         When python-control is not installed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt)
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> K = design.controller_statespace()
+    >>> K.ninputs, K.noutputs  # y (2), r_next (1), r (1) -> u (1)
+    (4, 1)
     """
     if plant is None:
         plant = getattr(design, "plant", None)
@@ -212,6 +225,19 @@ def closed_loop_statespace(plant, design, dt=None, preview=0):
     ``r_ahead{j}[i]`` (= r_{k+1+j}, j = 1..Np); outputs ``x[i]``, ``xhat[i]``, ``dhat[i]``,
     ``u[i]``, ``yr[i]``, ``y[i]``; states ``x[i]``, ``zp[i]``. ``dt`` defaults to the
     plant's sample time (True, "unspecified", when it has none).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt)
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> sys = mt.closed_loop_statespace(plant, design)
+    >>> sys.ninputs == 2 * plant.r + 2 * plant.nd + plant.nv
+    True
     """
     control = require("control", what="closed_loop_statespace")
     pc = core_plant(plant)
@@ -262,6 +288,22 @@ def loop_channels(plant, design, inputs=LOOP_INPUTS, outputs=("e",)):
     B : (2n+nd, k) ndarray
     C : (l, 2n+nd) ndarray
     D : (l, k) ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt)
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> from minimax_track.loop_statespace import loop_channels
+    >>> Acl, Bcl, Ccl, Dcl = loop_channels(plant, design, inputs=("d",), outputs=("e",))
+    >>> Acl.shape, Bcl.shape, Ccl.shape
+    ((5, 5), (5, 1), (1, 5))
+    >>> bool(max(abs(np.linalg.eigvals(Acl))) < 1)
+    True
     """
     for name, given, known in (("inputs", inputs, LOOP_INPUTS), ("outputs", outputs, LOOP_OUTPUTS)):
         bad = [g for g in given if g not in known]

@@ -102,6 +102,16 @@ class Plant:
         On wrong shapes, complex, non-numeric or non-finite entries, a ``dt`` that is not a
         positive finite number, or a list of names or units of the wrong length (naming
         the argument, the expected and the given length), with repeated or empty names.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt, state_names=["position", "velocity"])
+    >>> plant.n, plant.m, plant.nd, plant.r, plant.p, plant.nv
+    (2, 1, 1, 1, 2, 2)
     """
 
     def __init__(self, A, B, G, Cr, C, H, V, dt=None, state_names=None, *, input_names=None,

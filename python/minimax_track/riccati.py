@@ -88,6 +88,15 @@ def solve_dare(A, B, Q, R, S=None, *, method="auto", max_iter=None, tol=None, re
         Bad shapes or values, or no stabilising solution because of modes it names.
     NumericalError
         No verified stabilising solution (code ``"no_solution"`` when none exists).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> res = mt.solve_dare(A, B, np.eye(2), [[1]])
+    >>> res.method, bool(res.stabilizing), bool(res.residual < 1e-12)
+    ('doubling', True, True)
     """
     res = _solve(A, B, Q, R, S, _options(max_iter, tol, residual_tol, method))
     _warn_if_ill_conditioned(res, "the Riccati equation")
@@ -227,6 +236,15 @@ def dare(A, B, Q, R=None, S=None, E=None, stabilizing=True, method=None):
         names.
     NumericalError
         No verified stabilising solution.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> X, L, G = mt.dare(A, B, np.eye(2), [[1]])  # control.dare's convention
+    >>> bool(np.all(np.abs(L) < 1)), G.shape
+    (True, (1, 2))
     """
     if not isinstance(stabilizing, (bool, np.bool_)):
         raise InputError(f"stabilizing must be a bool, got {stabilizing!r}")
@@ -294,6 +312,15 @@ def dlqr(*args, N=None, method=None):
     InputError
         Bad input, a continuous-time system, or (A, B) not stabilisable / a unit-circle
         mode unseen by Q (named).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> K, S, E = mt.dlqr(A, B, np.eye(2), [[1]])
+    >>> K.shape, bool(np.all(np.abs(E) < 1))
+    ((1, 2), True)
     """
     (A, B), (Q, R), extra = _split("dlqr", args, ["A", "B"], ["Q", "R"], ["N"])
     if extra:
@@ -366,6 +393,15 @@ def dlqe(*args, method=None):
         Bad input, a continuous-time system, a cross covariance NN (not supported, nor by
         python-control), or no stabilising filter because of undetectable or unexcited
         modes (named).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> L, P, E = mt.dlqe(A, B, np.eye(2), [[1]], np.eye(2))
+    >>> L.shape, bool(np.all(np.abs(E) < 1))
+    ((2, 2), True)
     """
     (A, G, C), (QN, RN), extra = _split("dlqe", args, ["A", "G", "C"], ["QN", "RN"], ["NN"])
     if extra:

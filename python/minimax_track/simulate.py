@@ -216,6 +216,20 @@ def simulate(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, mode
     InputError
         On wrong shapes, NaN/Inf, negative N, bad indices, a bad ``preview`` or ``extend``,
         or a reference too short for the preview window (naming both lengths).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import minimax_track as mt
+    >>> dt = 0.1; A = np.array([[1, dt], [0, 1]]); B = np.array([[dt**2 / 2], [dt]])
+    >>> plant = mt.Plant(A, B, G=B, Cr=[[1, 0]], C=np.eye(2), H=np.zeros((2, 1)), V=np.eye(2),
+    ...                  dt=dt)
+    >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
+    >>> design = mt.design(plant, weights, gamma_margin=1.05)
+    >>> from minimax_track.signals import ramp
+    >>> res = mt.simulate(plant, design, ramp([0.05], 101, dt=dt), d=[0.2])
+    >>> res.x.shape, res.u.shape, res.e.shape
+    ((101, 2), (100, 1), (101, 1))
     """
     Np = as_preview(preview)
     # The inputs are checked before the preview gains are built (O(Np) work).
