@@ -37,11 +37,11 @@ import numpy as np  # noqa: E402
 
 from minimax_track import Plant, dlqe_filter, dlqr  # noqa: E402
 from minimax_track.loop_statespace import closed_loop_statespace  # noqa: E402
-from minimax_track.monte_carlo import monte_carlo  # noqa: E402
+from minimax_track.montecarlo import monte_carlo  # noqa: E402
 from minimax_track.preview import extend_reference  # noqa: E402
 from minimax_track.scenarios.quadrotor_spiral import TS, design_quadrotor, spiral_reference  # noqa: E402
 from minimax_track.signals import GaussianNoise  # noqa: E402
-from minimax_track.simulate import simulate  # noqa: E402
+from minimax_track.simulation import simulate  # noqa: E402
 
 N_X, N_U, N_D, N_Y, N_R = 14, 4, 3, 14, 4
 #: Steps of preview of the issue-12 case.

@@ -48,7 +48,7 @@ def _fallback_point(rd_scale, seed, duration):
     import minimax_track as mt
     from minimax_track.models import quadrotor
     from minimax_track.signals import EarthFrame, GaussianNoise, UniformNoise
-    from minimax_track.simulate import simulate
+    from minimax_track.simulation import simulate
     if "plant" not in _CACHE:
         _CACHE["plant"] = quadrotor()
     plant = _CACHE["plant"]

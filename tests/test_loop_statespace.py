@@ -7,7 +7,7 @@ import pytest
 control = pytest.importorskip("control")
 
 from minimax_track.loop_statespace import closed_loop_matrices, closed_loop_statespace  # noqa: E402
-from minimax_track.simulate import simulate  # noqa: E402
+from minimax_track.simulation import simulate  # noqa: E402
 from support.designs import augmented, real_design, stand_in  # noqa: E402
 from support.loop import forced_response_trajectories  # noqa: E402
 from support.plants import small_plant  # noqa: E402

@@ -6,9 +6,9 @@ import pytest
 
 from minimax_track.errors import InputError
 from minimax_track.metrics import tracking_metrics
-from minimax_track.monte_carlo import monte_carlo
+from minimax_track.montecarlo import monte_carlo
 from minimax_track.signals import GaussianNoise, UniformNoise, realisation_seed
-from minimax_track.simulate import simulate
+from minimax_track.simulation import simulate
 from support.designs import stand_in
 from support.plants import small_plant
 

@@ -14,7 +14,7 @@ import pytest
 import scipy.signal
 
 from minimax_track.errors import InputError, NumericalError
-from minimax_track.place import place, solve_place
+from minimax_track.pole_placement import place, solve_place
 
 EPS = np.finfo(float).eps
 

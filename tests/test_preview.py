@@ -9,10 +9,10 @@ import pytest
 import minimax_track as mt
 from minimax_track.controller import Controller
 from minimax_track.loop_statespace import closed_loop_matrices, closed_loop_statespace
-from minimax_track.monte_carlo import monte_carlo
+from minimax_track.montecarlo import monte_carlo
 from minimax_track.preview import REACH_TOL, extend_reference, preview_gains, preview_reach
 from minimax_track.signals import GaussianNoise, realisation_seed
-from minimax_track.simulate import simulate
+from minimax_track.simulation import simulate
 from support.designs import real_design, stand_in
 from support.plants import small_plant
 

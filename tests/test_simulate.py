@@ -8,7 +8,7 @@ from minimax_track import _core
 from minimax_track import errors as mt_errors
 from minimax_track.controller import Controller, gains_for
 from minimax_track.metrics import tracking_metrics
-from minimax_track.simulate import simulate
+from minimax_track.simulation import simulate
 from minimax_track.signals import (EarthFrame, GaussianNoise, UniformNoise, constant, ramp,
                                    sinusoid, step)
 from support.designs import augmented, real_design, stand_in

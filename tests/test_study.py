@@ -17,7 +17,7 @@ pq = pytest.importorskip("pyarrow.parquet")
 
 import minimax_track as mt  # noqa: E402
 from minimax_track.signals import GaussianNoise  # noqa: E402
-from minimax_track.simulate import simulate  # noqa: E402
+from minimax_track.simulation import simulate  # noqa: E402
 from minimax_track.study import (  # noqa: E402
     Choice, Fixed, FunctionRef, Grid, Integers, LogUniform, RandomSample, ResultStore, Uniform,
     design_row, metrics_row, point_id, run_study)

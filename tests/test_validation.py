@@ -150,7 +150,7 @@ def test_random_inputs_give_design_or_design_error(n, m, nd, r, p, data):
 import warnings  # noqa: E402
 
 from minimax_track import _convert  # noqa: E402
-from minimax_track.place import solve_place  # noqa: E402
+from minimax_track.pole_placement import solve_place  # noqa: E402
 from support.designs import stand_in  # noqa: E402
 from support.plants import small_plant  # noqa: E402
 

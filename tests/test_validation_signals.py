@@ -7,7 +7,7 @@ import pytest
 
 import minimax_track as mt
 from minimax_track import signals
-from minimax_track.models.quadrotor import quadrotor_nonlinear
+from minimax_track.models.quadrotor_model import quadrotor_nonlinear
 
 
 @pytest.mark.parametrize("fn, match", [

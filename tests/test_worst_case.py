@@ -10,7 +10,7 @@ import minimax_track as mt
 from minimax_track.errors import InputError
 from minimax_track.loop_statespace import loop_channels
 from minimax_track.scenarios.quadrotor_spiral import design_quadrotor
-from minimax_track.simulate import simulate
+from minimax_track.simulation import simulate
 from minimax_track.worst_case import loop_norms, worst_case_disturbance
 from support.designs import real_design, stand_in
 from support.plants import small_plant

@@ -5,11 +5,11 @@ disturbance estimation II"), with a C++ core.
 Where things are (Python side; each module converts and checks its inputs with
 :mod:`._convert` and hands the work to the C++ core ``_core``):
 
-* the design: :mod:`.plant` (equation (1)), :mod:`.design` (``Weights``, ``design`` ->
+* the design: :mod:`.plant` (equation (1)), :mod:`.synthesis` (``Weights``, ``design`` ->
   ``Design``, the six steps run in C++), :mod:`.controller` (the runtime controller,
   ``design.controller()``);
-* Riccati and LQ tools: :mod:`.riccati` (``dare``, ``dlqr``, ``dlqe``), :mod:`.place`;
-* simulation: :mod:`.simulate` (one run), :mod:`.monte_carlo` (many, on C++ threads), both
+* Riccati and LQ tools: :mod:`.riccati` (``dare``, ``dlqr``, ``dlqe``), :mod:`.pole_placement`;
+* simulation: :mod:`.simulation` (one run), :mod:`.montecarlo` (many, on C++ threads), both
   on the inputs of :mod:`.sim_inputs`; :mod:`.metrics`; :mod:`.loop_statespace` (the loop as
   an LTI system, for python-control); :mod:`.signals` (references, noise, earth frame);
 * analysis: :mod:`.norms` (``hinf_norm``, ``sigma_max_response``);
@@ -29,17 +29,17 @@ from . import signals  # noqa: E402
 from .bounds import (LoopPeakGains, PaperBounds, decay_bound, error_bound,  # noqa: E402
                      loop_peak_gains, paper_bounds, peak_gain, ramp_error)
 from .controller import Controller  # noqa: E402
-from .design import Design, Weights, design  # noqa: E402
+from .synthesis import Design, Weights, design  # noqa: E402
 from .loop_statespace import closed_loop_statespace, controller_statespace  # noqa: E402
 from .metrics import Metrics, tracking_metrics  # noqa: E402
-from .monte_carlo import MonteCarloResult, monte_carlo  # noqa: E402
+from .montecarlo import MonteCarloResult, monte_carlo  # noqa: E402
 from .norms import hinf_norm, sigma_max_response  # noqa: E402
-from .place import place  # noqa: E402
+from .pole_placement import place  # noqa: E402
 from .preview import PreviewGains, preview_gains, preview_reach  # noqa: E402
 from .plant import Plant  # noqa: E402
 from .riccati import dare, dlqe, dlqe_filter, dlqr, solve_dare  # noqa: E402
 from .signals import EarthFrame, GaussianNoise, UniformNoise, realisation_seed  # noqa: E402
-from .simulate import SimulationResult, buffer_pool_bytes, release_buffers, simulate  # noqa: E402
+from .simulation import SimulationResult, buffer_pool_bytes, release_buffers, simulate  # noqa: E402
 from .worst_case import LoopNorms, WorstCase, loop_norms, worst_case_disturbance  # noqa: E402
 
 __version__ = "0.1.0"

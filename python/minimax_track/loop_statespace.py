@@ -13,7 +13,7 @@ With ``preview=Np`` (:mod:`minimax_track.preview`) the window's further referenc
 ``r_{k+2} .. r_{k+1+Np}`` are appended to the input (``q_k = [r_{k+1}; r_k; d_k; w_k; v_k;
 r_{k+2}; ..; r_{k+1+Np}]``, the ``r_k`` columns then zero) and the law is the preview law.
 
-This is the same loop as :func:`minimax_track.simulate.simulate` (without an earth-frame
+This is the same loop as :func:`minimax_track.simulation.simulate` (without an earth-frame
 rotation or a nonlinear model) as a matrix quadruple, for analysis (poles, frequency
 responses) and to check the simulator against ``control.forced_response``; the
 simulator's own loop is in C++ (``cpp/``), not here. The loop is built as the plant closed

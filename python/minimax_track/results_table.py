@@ -64,7 +64,7 @@ def _time_index(pd, steps, dt):
 
 
 def simulation_frame(result, signals=None):
-    """A :class:`~minimax_track.simulate.SimulationResult` as a DataFrame.
+    """A :class:`~minimax_track.simulation.SimulationResult` as a DataFrame.
 
     Parameters
     ----------
@@ -88,7 +88,7 @@ def simulation_frame(result, signals=None):
 
 
 def monte_carlo_frame(result, signals=None):
-    """The trajectories of a :class:`~minimax_track.monte_carlo.MonteCarloResult` as one
+    """The trajectories of a :class:`~minimax_track.montecarlo.MonteCarloResult` as one
     DataFrame.
 
     Parameters

@@ -1,6 +1,6 @@
 """Names and units of the channels of a simulation's signals, taken from the plant.
 
-Each signal of a :class:`~minimax_track.simulate.SimulationResult` is a sampled vector of
+Each signal of a :class:`~minimax_track.simulation.SimulationResult` is a sampled vector of
 one of the plant's signal groups (:data:`~minimax_track.plant.SIGNAL_GROUPS`): the state
 estimate ``xhat`` has the state's channels, the reference ``r`` and the error ``e`` have
 the tracked outputs', the estimate ``dhat`` the disturbance's. Tables and plots name a

@@ -2,7 +2,7 @@
 seeded noise sources, and the earth-frame disturbance rotated into the body frame.
 
 Deterministic generators return ``(rows, k)`` float arrays sampled at ``t_j = j dt``,
-``j = 0..rows-1``. For :func:`minimax_track.simulate.simulate` a reference has ``N+1``
+``j = 0..rows-1``. For :func:`minimax_track.simulation.simulate` a reference has ``N+1``
 rows and a disturbance ``N`` rows.
 
 Noise sources (:class:`GaussianNoise`, :class:`UniformNoise`) are drawn inside the C++

@@ -12,7 +12,7 @@ import types
 import numpy as np
 
 from minimax_track import dlqe_filter, dlqr
-from minimax_track.design import Weights, design
+from minimax_track.synthesis import Weights, design
 
 
 def augmented(plant):

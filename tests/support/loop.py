@@ -9,7 +9,7 @@ from minimax_track.plant import core_plant
 
 
 def forced_response_trajectories(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None):
-    """The trajectories of :func:`minimax_track.simulate.simulate` computed by
+    """The trajectories of :func:`minimax_track.simulation.simulate` computed by
     ``control.forced_response`` of :func:`closed_loop_statespace` (arrays only, no noise
     sources). Returns a dict with ``x`` (N+1, n), ``xhat`` (N, n), ``dhat`` (N, nd),
     ``u`` (N, m), ``yr`` (N+1, r), ``y`` (N, p)."""

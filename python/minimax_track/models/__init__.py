@@ -4,7 +4,7 @@
   :func:`quadrotor_nonlinear` — the nonlinear one sampled by RK4, for closed-loop simulation.
 """
 
-from .quadrotor import (  # noqa: F401
+from .quadrotor_model import (  # noqa: F401
     DISTURBANCE_NAMES, DISTURBANCE_UNITS, INPUT_NAMES, INPUT_UNITS, MEASUREMENT_NAMES,
     MEASUREMENT_UNITS, OUTPUT_NAMES, PARAM_NAMES, RPM, STATE_NAMES, STATE_UNITS, TRACK_NAMES,
     TRACK_UNITS,

@@ -6,9 +6,9 @@ import functools
 import numpy as np
 
 from ..._convert import as_float
-from ...models.quadrotor import PARAM_NAMES, quadrotor_nonlinear
+from ...models.quadrotor_model import PARAM_NAMES, quadrotor_nonlinear
 from ...signals import EarthFrame, GaussianNoise, UniformNoise
-from ...simulate import simulate
+from ...simulation import simulate
 from .problem import D_EARTH, IDX, TS, WIND_BOUND, spiral_reference
 
 
@@ -46,7 +46,7 @@ def run(design, *, duration=60.0, wind=True, wind_scale=1.0, nonlinear=False, se
         Steps of preview (:mod:`minimax_track.preview`; default 0, the paper's law). The
         default spiral is continued as the ramp it is.
     record_signals : bool
-        Passed to :func:`minimax_track.simulate.simulate`.
+        Passed to :func:`minimax_track.simulation.simulate`.
 
     Returns
     -------

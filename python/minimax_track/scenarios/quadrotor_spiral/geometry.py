@@ -3,7 +3,7 @@ body-to-earth rotation is the model's, :func:`minimax_track.models.rotation_body
 
 import numpy as np
 
-from ...models.quadrotor import rotation_body_to_earth
+from ...models.quadrotor_model import rotation_body_to_earth
 from .problem import IDX
 
 
@@ -22,7 +22,7 @@ def spatial_trajectory(x, dt):
     Parameters
     ----------
     x : (N+1, 14) array_like
-        Quadrotor states (deviation coordinates of models/quadrotor.py).
+        Quadrotor states (deviation coordinates of models/quadrotor_model.py).
     dt : float
     """
     x = np.asarray(x, dtype=float)

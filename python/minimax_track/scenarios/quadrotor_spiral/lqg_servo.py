@@ -212,7 +212,7 @@ def servo_loop(servo, inputs=LOOP_INPUTS, outputs=("e",)):
 
 class ServoResult:
     """A run of :func:`simulate_servo`: the arrays of a
-    :class:`~minimax_track.simulate.SimulationResult` that the scenario's metrics use.
+    :class:`~minimax_track.simulation.SimulationResult` that the scenario's metrics use.
 
     Attributes
     ----------

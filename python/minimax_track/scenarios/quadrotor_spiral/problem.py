@@ -6,8 +6,8 @@ import functools
 import numpy as np
 
 from ..._convert import as_float
-from ...design import Weights, design
-from ...models.quadrotor import quadrotor
+from ...synthesis import Weights, design
+from ...models.quadrotor_model import quadrotor
 
 #: Sample time of the paper (s).
 TS = 0.0125
@@ -24,7 +24,7 @@ SPIRAL = dict(u=0.5, psi_rate=0.2, z_rate=-0.1)
 #: Filter process-noise standard deviation on the body rates P, Q, R (rad/s per sample) [ours].
 QX_RATE_STD = 1e-3
 
-#: State indices (models/quadrotor.py STATE_NAMES).
+#: State indices (models/quadrotor_model.py STATE_NAMES).
 IDX = dict(u=4, v=5, w=6, P=7, Q=8, R=9, phi=10, theta=11, psi=12, Z=13)
 
 #: The paper's reported values (Section V); ``None``: reported only qualitatively.

@@ -112,7 +112,7 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     Parameters
     ----------
     plant, r, d, w, v, x0, xhat0, model, N, d_frame
-        As in :func:`minimax_track.simulate.simulate`. ``w`` and ``v`` are normally noise
+        As in :func:`minimax_track.simulation.simulate`. ``w`` and ``v`` are normally noise
         sources (GaussianNoise / UniformNoise), drawn anew for each realisation; arrays are
         shared by all realisations.
     design : object or list of objects
@@ -131,9 +131,9 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
         Rows of e for RMS/max and for the steady-state error (see
         :func:`minimax_track.metrics.tracking_metrics`).
     preview : int
-        Steps of preview Np of every design (see :func:`minimax_track.simulate.simulate`).
+        Steps of preview Np of every design (see :func:`minimax_track.simulation.simulate`).
     extend : None, "hold" or "ramp"
-        How ``r`` continues past r_N for the window (see :func:`~minimax_track.simulate.simulate`).
+        How ``r`` continues past r_N for the window (see :func:`~minimax_track.simulation.simulate`).
 
     Returns
     -------
