@@ -1,7 +1,7 @@
 """The paper's Section V with the public API: design the minimax tracker for the quadrotor,
 fly the ascending spiral, and compare (the same as ``minimax-track quadrotor``).
 
-    python examples/quadrotor_spiral.py [--out examples/quadrotor_spiral_out] [--duration 60]
+    python examples/quadrotor_spiral.py [--out results/quadrotor_spiral] [--duration 60]
 
 Step by step below: the design and what it reports (gamma, the filter's marginal modes,
 the real estimator dynamics), one run and its metrics, then the whole comparison with its
@@ -15,11 +15,14 @@ import sys
 from minimax_track.scenarios import quadrotor_spiral as qs
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+RESULTS = os.path.join(os.path.dirname(HERE), "results")  # at the repository root, git-ignored
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=os.path.join(HERE, "quadrotor_spiral_out"))
+    ap.add_argument("--out", default=os.path.join(RESULTS, "quadrotor_spiral"),
+                    help="figure directory (default: results/quadrotor_spiral at the "
+                         "repository root)")
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)

@@ -6,8 +6,9 @@ scaling of the disturbance weight Rd and of the stochastic wind, over several no
     python examples/quadrotor_study.py --scheduler tcp://host:8786   # on a Dask cluster
     minimax-track study examples/quadrotor_study.toml  # the default study, from TOML
 
-Results go to ``examples/quadrotor_study.parquet/`` (resumable: run again after an interruption and
-only the missing points run); the plot to ``examples/quadrotor_study.png``.
+Results go to ``results/quadrotor_study.parquet/`` at the repository root (git-ignored; the
+same directory as ``quadrotor_study.toml``'s; resumable: run again after an interruption and
+only the missing points run); the plot to ``results/quadrotor_study.png``.
 
 Each point designs the controller with ``Rd`` scaled by ``rd_scale`` (the paper's weights
 otherwise) and simulates the 60 s ascending spiral with the stochastic wind scaled by
@@ -29,6 +30,8 @@ import numpy as np
 from minimax_track.study import Fixed, FunctionRef, Grid, design_row, run_study
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# results/ at the repository root (git-ignored); quadrotor_study.toml's out is the same folder
+RESULTS = os.path.join(os.path.dirname(HERE), "results")
 
 
 @functools.lru_cache(maxsize=64)
@@ -108,6 +111,7 @@ def plot(df, path):
     fig.suptitle(f"quadrotor spiral, {len(ok)} points ({ok['seed'].nunique()} seeds)"
                  + (f", {failed} failed" if failed else ""))
     fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -115,10 +119,10 @@ def plot(df, path):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--full", action="store_true", help="the large study (about 3000 points)")
-    ap.add_argument("--out", default=os.path.join(HERE, "quadrotor_study.parquet"),
-                    help="result directory (default examples/quadrotor_study.parquet, shared "
-                         "with quadrotor_study.toml)")
-    ap.add_argument("--plot", default=os.path.join(HERE, "quadrotor_study.png"))
+    ap.add_argument("--out", default=os.path.join(RESULTS, "quadrotor_study.parquet"),
+                    help="result directory (default results/quadrotor_study.parquet at the "
+                         "repository root, shared with quadrotor_study.toml)")
+    ap.add_argument("--plot", default=os.path.join(RESULTS, "quadrotor_study.png"))
     ap.add_argument("--workers", type=int, help="local workers (default all cores)")
     ap.add_argument("--scheduler", help="Dask scheduler address (default: local)")
     ap.add_argument("--nonlinear", action="store_true", help="simulate the nonlinear quadrotor")

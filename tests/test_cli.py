@@ -96,3 +96,43 @@ def test_study_missing_module(monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "minimax_track.study", None)  # import fails
     assert cli.main(["study", "x.toml"]) == 2
     assert "not available" in capsys.readouterr().err
+
+
+def test_version_prints_the_package_version(capsys):
+    import minimax_track
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--version"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.strip() == f"minimax-track {minimax_track.__version__}"
+
+
+def test_study_help_describes_the_toml_format(capsys):
+    pytest.importorskip("pandas")
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["study", "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    for section in ("[study]", "[fixed]", "[grid]", "[random]", "[random.params]"):
+        assert section in text, section
+    for key in ("function =", "out =", "executor =", "loguniform", "num =", "step ="):
+        assert key in text, key
+
+
+def test_a_resumed_study_says_what_was_stored_and_what_ran(tmp_path, capsys):
+    pytest.importorskip("pandas")
+    (tmp_path / "pf.py").write_text("def f(a):\n    return {'b': 2 * a}\n")
+    toml = tmp_path / "s.toml"
+    toml.write_text('[study]\nfunction = "pf.py:f"\nout = "r.parquet"\nexecutor = "serial"\n'
+                    '[grid]\na = [1, 2, 3]\n')
+    assert cli.main(["study", str(toml), "--no-progress"]) == 0
+    first = capsys.readouterr()
+    assert "resuming" not in first.err
+    assert "3 points: 3 ok, 0 error, 0 lost (0 stored already, 3 run now)" in first.out
+    # two more points: the three stored ones are reused, only the new two run
+    toml.write_text(toml.read_text().replace("[1, 2, 3]", "[1, 2, 3, 4, 5]"))
+    assert cli.main(["study", str(toml), "--no-progress"]) == 0
+    second = capsys.readouterr()
+    assert "resuming" in second.err and "3 of 5 points stored already, running 2" in second.err
+    assert "5 points: 5 ok, 0 error, 0 lost (3 stored already, 2 run now)" in second.out
+    assert cli.main(["study", str(toml), "--no-progress", "--no-resume"]) == 0
+    assert "(0 stored already, 5 run now)" in capsys.readouterr().out

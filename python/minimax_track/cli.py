@@ -2,6 +2,7 @@
 
     minimax-track quadrotor --out results/     # Section V: tables, figures, results JSON/CSV
     minimax-track study CONFIG.toml ...        # parameter studies (minimax_track.study.cli)
+    minimax-track --version
 
 ``python -m minimax_track ...`` is the same command.
 """
@@ -12,6 +13,8 @@ import json
 import os
 import sys
 import time
+
+from . import __version__  # the package that runs (not an installed distribution's metadata)
 
 
 def _progress(quiet):
@@ -125,6 +128,7 @@ def build_parser():
         prog="minimax-track",
         description="Discrete-time minimax tracking control with state and disturbance "
                     "estimation: the paper's examples and parameter studies.")
+    parser.add_argument("--version", action="version", version=f"minimax-track {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 

@@ -9,12 +9,15 @@ import argparse
 import sys
 
 from ..errors import InputError
+from .toml_format import TEXT as TOML_FORMAT
 
 
 def _parser():
     p = argparse.ArgumentParser(prog="minimax-track study",
-                                description="Run or resume a parameter study described in TOML.")
-    p.add_argument("config", help="study file (TOML); see minimax_track.study.config")
+                                description="Run or resume a parameter study described in TOML.",
+                                epilog=TOML_FORMAT,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("config", help="study file (TOML; its format is below)")
     p.add_argument("--out", help="result directory (overrides [study] out)")
     p.add_argument("--workers", type=int, help="local workers (default: all cores)")
     p.add_argument("--executor", choices=("threads", "processes", "serial"))
@@ -33,6 +36,15 @@ def _parser():
                    help="print the points still to run and exit")
     p.add_argument("--csv", help="also write the result table to this CSV file")
     return p
+
+
+def _stored_before(study):
+    """``(points, points with a stored row that this run keeps)``: what a resume reuses."""
+    from .space import unique_points
+    total = len(unique_points(study.points()))
+    if "out" not in study.options or study.options.get("resume") is False:
+        return total, 0
+    return total, total - len(study.pending())
 
 
 def main(argv=None):
@@ -56,6 +68,10 @@ def main(argv=None):
             return 0
         if "out" not in study.options:
             print("note: no [study] out / --out: results are not saved", file=sys.stderr)
+        total, stored = _stored_before(study)
+        if stored:
+            print(f"resuming {study.options['out']}: {stored} of {total} points stored "
+                  f"already, running {total - stored}", file=sys.stderr, flush=True)
         df = study.run()
     except InputError as exc:
         print(f"minimax-track study: {exc}", file=sys.stderr)
@@ -68,7 +84,8 @@ def main(argv=None):
         df.to_csv(args.csv, index=False)
     where = study.options.get("out")
     print(f"{len(df)} points: {counts.get('ok', 0)} ok, {counts.get('error', 0)} error, "
-          f"{counts.get('lost', 0)} lost" + (f"; results in {where}" if where else ""))
+          f"{counts.get('lost', 0)} lost ({stored} stored already, {total - stored} run now)"
+          + (f"; results in {where}" if where else ""))
     return 1 if counts.get("lost", 0) else 0
 
 

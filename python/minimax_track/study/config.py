@@ -1,34 +1,7 @@
 """Studies described in TOML, for ``minimax-track study study.toml``.
 
-Format (every table but ``[study]`` optional; the space is fixed x grid x random)::
-
-    [study]
-    function = "quadrotor_study.py:point"  # or "package.module:function"
-    out = "results.parquet"       # result directory; relative paths from this file's folder
-    workers = 2                   # local workers (default: all cores)
-    executor = "threads"          # "threads" | "processes" | "serial"
-    scheduler = "tcp://host:8786" # run on this Dask scheduler instead (optional)
-    flush_interval = 2.0          # most seconds a result waits before it is written
-    retry_errors = false          # on resume, also rerun points that failed
-    retries = 2
-    blas_threads = "auto"         # BLAS threads per local worker: "auto" (cores / workers), n, "none"
-
-    [fixed]                       # passed unchanged to every point
-    duration = 30.0
-
-    [grid]                        # full factorial, the last axis fastest
-    rd_scale = { start = 0.1, stop = 10.0, num = 5, log = true }  # geometric, ends included
-    wind_scale = [0.0, 1.0, 2.0]                                   # explicit values
-    seed = { start = 0, stop = 4, step = 1 }                        # Python range: 0..3
-
-    [random]                      # n seeded random points
-    n = 20
-    seed = 1
-    [random.params]
-    q = { loguniform = [0.1, 10.0] }   # also uniform = [lo, hi], normal = [mean, std],
-    k = { integers = [1, 5] }          # integers = [lo, hi] (inclusive), choice = [...]
-
-Integers and floats are different values (``1`` and ``1.0`` are different points).
+The format is :data:`minimax_track.study.toml_format.TEXT` (also printed by
+``minimax-track study --help``).
 """
 
 import os
