@@ -11,6 +11,40 @@ endif()
 option(MT_BUILD_PYTHON "Build the pybind11 module" ON)
 option(MT_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 option(MT_SANITIZE "Build the core and the C++ tests with AddressSanitizer and UBSan" OFF)
+option(MT_UNITY_BUILD "Compile the core in a few unity batches (faster; see below)" ON)
+
+# pip builds a wheel in a new isolated environment each time (/tmp/pip-build-env-*), so the
+# include paths of Eigen (cmeel-eigen) and pybind11 would change and every object be rebuilt.
+# Headers from such a folder are copied into this build folder, each file rewritten only
+# when its content changed: paths and timestamps stay, and a second `pip install .` with
+# the persistent build-dir of pyproject.toml compiles nothing. (Needs CMake 3.21.)
+function(mt_stable_includes target name)
+  if(NOT TARGET ${target} OR CMAKE_VERSION VERSION_LESS 3.21)
+    return()
+  endif()
+  get_target_property(dirs ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  if(NOT dirs)
+    return()
+  endif()
+  set(stable "")
+  set(i 0)
+  foreach(dir IN LISTS dirs)
+    if(dir MATCHES "build-env" AND IS_DIRECTORY "${dir}")
+      set(dst "${CMAKE_BINARY_DIR}/stable_include/${name}${i}")
+      file(GLOB_RECURSE files RELATIVE "${dir}" "${dir}/*")
+      foreach(f IN LISTS files)
+        get_filename_component(sub "${dst}/${f}" DIRECTORY)
+        file(MAKE_DIRECTORY "${sub}")
+        file(COPY_FILE "${dir}/${f}" "${dst}/${f}" ONLY_IF_DIFFERENT)
+      endforeach()
+      list(APPEND stable "${dst}")
+    else()
+      list(APPEND stable "${dir}")
+    endif()
+    math(EXPR i "${i} + 1")
+  endforeach()
+  set_property(TARGET ${target} PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${stable}")
+endfunction()
 
 # Eigen 3.4: a system Eigen3 when present, else the headers of PyPI's cmeel-eigen,
 # whose prefix `python -m cmeel cmake` prints (it is a build requirement).
@@ -24,6 +58,7 @@ if(NOT Eigen3_FOUND)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
 message(STATUS "minimax_track: Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
+mt_stable_includes(Eigen3::Eigen eigen)
 
 # The C++ core: a static library usable from C++ without Python.
 file(GLOB_RECURSE MT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
@@ -34,6 +69,15 @@ target_include_directories(minimax_track_core PUBLIC
 target_link_libraries(minimax_track_core PUBLIC Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(minimax_track_core PUBLIC Threads::Threads)
+# Unity batches: most of the core's compile time is GCC instantiating the same Eigen
+# decompositions (EigenSolver, JacobiSVD, complex Schur, ...) in every file, ~5-10 s each;
+# 14 files per batch (4 batches today, so both cores stay busy) halved the core's CPU time
+# (measured: 1296 s -> 691 s summed over the objects, 2 jobs on a loaded machine). The
+# code is the same (no flags change). A file-local helper must therefore have a name that
+# is unique in the core (or sit in a named namespace): a clash is a redefinition error,
+# and -DMT_UNITY_BUILD=OFF compiles file by file.
+set_target_properties(minimax_track_core PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD}
+                      UNITY_BUILD_BATCH_SIZE 14)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(minimax_track_core PRIVATE -Wall -Wextra)
 endif()
@@ -54,8 +98,14 @@ if(MT_SANITIZE)
 endif()
 
 if(MT_BUILD_PYTHON)
+  # No LTO for _core (pybind11 adds -flto when this is undefined): the bindings only convert
+  # and call the core, which is a plain static library, so LTO bought nothing but a 30 s link.
+  if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+  endif()
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
+  mt_stable_includes(pybind11::pybind11_headers pybind11)
   file(GLOB MT_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
   pybind11_add_module(_core ${MT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE minimax_track_core)
