@@ -7,9 +7,11 @@ progress goes to the terminal (pytest would otherwise show nothing for minutes).
 """
 
 import os
+import shlex
 import shutil
 import subprocess
 import sys
+import sysconfig
 import time
 from pathlib import Path
 
@@ -42,7 +44,13 @@ def _run(cmd, say, **kw):
 def _configure(gen):
     cmd = ["cmake", "-S", str(ROOT), "-B", str(BUILD), *gen, "-DCMAKE_BUILD_TYPE=Release",
            "-DMT_BUILD_PYTHON=OFF", "-DMT_BUILD_TESTS=ON", f"-DPython_EXECUTABLE={sys.executable}"]
-    return subprocess.run(cmd, capture_output=True, text=True)
+    env = dict(os.environ)
+    cxx = sysconfig.get_config_var("CXX")
+    if "CXX" not in env and cxx:
+        # the compiler of the wheel: scikit-build-core takes Python's; under another name
+        # (c++ for g++) ccache would not reuse the wheel's objects
+        env["CXX"] = shlex.split(cxx)[0]
+    return subprocess.run(cmd, capture_output=True, text=True, env=env)
 
 
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
