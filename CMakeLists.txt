@@ -45,7 +45,7 @@ function(mt_stable_includes target name)
   set(i 0)
   foreach(dir IN LISTS dirs)
     if(IS_DIRECTORY "${dir}")
-      set(dst "${CMAKE_BINARY_DIR}/stable_include/${name}${i}")
+      set(dst "${CMAKE_CURRENT_BINARY_DIR}/stable_include/${name}${i}")
       file(GLOB_RECURSE files RELATIVE "${dir}" "${dir}/*")
       foreach(f IN LISTS files)
         get_filename_component(sub "${dst}/${f}" DIRECTORY)
@@ -85,7 +85,8 @@ target_link_libraries(minimax_track_core PUBLIC Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(minimax_track_core PUBLIC Threads::Threads)
 # Unity batches: most of the core's compile time is GCC instantiating the same Eigen
-# decompositions (EigenSolver, JacobiSVD, complex Schur, ...) in every file, ~5-10 s each;
+# decompositions (EigenSolver, JacobiSVD, complex Schur, ...) in every file (EigenSolver
+# alone: 6 s before any code is generated, 13 s at -O3, measured on a loaded machine);
 # 14 files per batch (4 batches today, so both cores stay busy) halved the core's CPU time
 # (measured: 1296 s -> 691 s summed over the objects, 2 jobs on a loaded machine). The
 # code is the same (no flags change). A file-local helper must therefore have a name that
