@@ -41,8 +41,5 @@ PYBIND11_MODULE(_core, m) {
   });
   g_main_thread = std::this_thread::get_id();
   mt::set_cancel_hook(&python_interrupt_pending);
-  auto& list = mt_bind::binders();
-  std::stable_sort(list.begin(), list.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& entry : list) entry.second(m);
+  mt_bind::bind_all(m);
 }
