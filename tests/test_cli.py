@@ -85,7 +85,7 @@ def test_python_dash_m(tmp_path):
     out = str(tmp_path / "res")
     proc = subprocess.run(
         [sys.executable, "-m", "minimax_track", "quadrotor", "--out", out, "--duration", "1",
-         "--no-plots", "--no-nonlinear", "--no-variants"],
+         "--no-plots", "--no-nonlinear", "--no-variants", "--no-guarantees", "--no-preview"],
         capture_output=True, text=True, timeout=120, env=os.environ.copy())
     assert proc.returncode == 0, proc.stderr
     assert "azimuth error" in proc.stdout
