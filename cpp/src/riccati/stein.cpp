@@ -8,23 +8,62 @@
 namespace mt {
 
 namespace {
-using CMat = Eigen::MatrixXcd;
-using CVec = Eigen::VectorXcd;
+
+// A diagonal block of the quasi-triangular factor (1 x 1, or 2 x 2 for a complex pair).
+using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+
+// Y with Ma Y Mb - Y = rhs for blocks of order <= 2: vec(Ma Y Mb) = (Mb' kron Ma) vec(Y),
+// a linear system of order <= 4. Its eigenvalues are lambda(Ma) lambda(Mb) - 1 (never 0
+// when solvable()); a singular one gives Inf/NaN, as the scalar division would.
+Small small_stein(const Small& Ma, const Small& Mb, const Small& rhs) {
+  const long p = Ma.rows(), q = Mb.rows();
+  if (p == 1 && q == 1) return Small::Constant(1, 1, rhs(0, 0) / (Ma(0, 0) * Mb(0, 0) - 1.0));
+  using K4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using V4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  K4 K(p * q, p * q);
+  for (long b = 0; b < q; ++b)
+    for (long d = 0; d < q; ++d) K.block(b * p, d * p, p, p) = Mb(d, b) * Ma;
+  K.diagonal().array() -= 1.0;
+  V4 r(p * q);
+  for (long b = 0; b < q; ++b) r.segment(b * p, p) = rhs.col(b);
+  const V4 y = K.fullPivLu().solve(r);
+  Small Y(p, q);
+  for (long b = 0; b < q; ++b) Y.col(b) = y.segment(b * p, p);
+  return Y;
+}
+
 }  // namespace
 
 SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
   const long n = S.rows();
   if (n == 0) return;
-  Eigen::ComplexSchur<CMat> schur(S.cast<std::complex<double>>());
+  Eigen::RealSchur<Mat> schur(S);
   if (schur.info() != Eigen::Success)
     throw Error(ErrorCode::kBreakdown, "Stein equation: the Schur form of the closed loop failed");
   T_ = schur.matrixT();
   U_ = schur.matrixU();
+  // Diagonal blocks: 2 x 2 where the subdiagonal is nonzero (Eigen splits real pairs).
+  lambda_.resize(n);
+  for (long i = 0; i < n;) {
+    if (i + 1 < n && T_(i + 1, i) != 0.0) {
+      const double p = 0.5 * (T_(i, i) + T_(i + 1, i + 1));
+      const double q = 0.5 * (T_(i, i) - T_(i + 1, i + 1));
+      const double im = std::sqrt(std::max(0.0, -(q * q + T_(i, i + 1) * T_(i + 1, i))));
+      lambda_(i) = {p, im};
+      lambda_(i + 1) = {p, -im};
+      blocks_.push_back({i, 2});
+      i += 2;
+    } else {
+      lambda_(i) = T_(i, i);
+      blocks_.push_back({i, 1});
+      i += 1;
+    }
+  }
   // The operator W -> S'WS - W has eigenvalues conj(lambda_i) lambda_j - 1.
   double smallest = std::numeric_limits<double>::infinity();
   for (long i = 0; i < n; ++i)
     for (long j = 0; j < n; ++j)
-      smallest = std::min(smallest, std::abs(std::conj(T_(i, i)) * T_(j, j) - 1.0));
+      smallest = std::min(smallest, std::abs(std::conj(lambda_(i)) * lambda_(j) - 1.0));
   solvable_ = smallest > 64 * std::numeric_limits<double>::epsilon();
   if (!solvable_ && !allow_singular)
     throw Error(ErrorCode::kBreakdown,
@@ -35,48 +74,62 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
 Mat SteinSolver::solve(const Mat& C) const {
   const long n = T_.rows();
   if (n == 0) return Mat(0, 0);
-  // T^H W T - W = C~ column by column: (T_jj T^H - I) w_j = c_j - T^H sum_{l<j} w_l T_lj,
-  // a lower-triangular system solved in place by columns of T^H (= conjugated rows of T),
-  // so that no n x n matrix is formed per column.
-  CMat W = U_.adjoint() * C.cast<std::complex<double>>() * U_;
-  const CMat Th = T_.adjoint();
-  CVec acc(n);
-  for (long j = 0; j < n; ++j) {
-    auto w = W.col(j);
-    if (j > 0) {
-      acc.noalias() = W.leftCols(j) * T_.col(j).head(j);
-      w.noalias() -= Th.triangularView<Eigen::Lower>() * acc;
+  // T'YT - Y = U'CU by column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
+  //   T' Y_j T_jj - Y_j = C_j - T' sum_{l<j} Y_l T_lj,
+  // then by row blocks i of the lower quasi-triangular T', each an order <= 4 system, the
+  // solved block updating the rows below in place.
+  Mat Y = U_.transpose() * C * U_;
+  Mat acc(n, 2);
+  for (const Block& bj : blocks_) {
+    const long c = bj.start, q = bj.size;
+    auto Yj = Y.middleCols(c, q);
+    if (c > 0) {
+      auto a = acc.leftCols(q);
+      a.noalias() = Y.leftCols(c) * T_.block(0, c, c, q);
+      Yj.noalias() -= T_.transpose().triangularView<Eigen::Lower>() * a;
+      // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
+      for (const Block& b : blocks_)
+        if (b.size == 2) Yj.row(b.start) -= T_(b.start + 1, b.start) * a.row(b.start + 1);
     }
-    const std::complex<double> t = T_(j, j);
-    for (long k = 0; k < n; ++k) {
-      w(k) /= t * Th(k, k) - 1.0;
-      if (k + 1 < n) w.tail(n - k - 1) -= (t * w(k)) * Th.col(k).tail(n - k - 1);
+    const Small Tjj = T_.block(c, c, q, q);
+    for (const Block& bi : blocks_) {
+      const long r = bi.start, p = bi.size;
+      const Small Z = small_stein(T_.block(r, r, p, p).transpose(), Tjj, Yj.middleRows(r, p));
+      Yj.middleRows(r, p) = Z;
+      const long rest = n - r - p;
+      if (rest > 0) Yj.bottomRows(rest).noalias() -= T_.block(r, r + p, p, rest).transpose() * (Z * Tjj);
     }
   }
-  return (U_ * W * U_.adjoint()).real();
+  return U_ * Y * U_.transpose();
 }
 
 Mat SteinSolver::solve_adjoint(const Mat& C) const {
   const long n = T_.rows();
   if (n == 0) return Mat(0, 0);
-  // T Z T^H - Z = C~ from the last column: (conj(T_jj) T - I) z_j = c_j - T sum_{l>j} z_l conj(T_jl),
-  // an upper-triangular system solved in place by columns of T (back substitution).
-  CMat Z = U_.adjoint() * C.cast<std::complex<double>>() * U_;
-  CVec acc(n);
-  for (long j = n - 1; j >= 0; --j) {
-    auto z = Z.col(j);
-    const long k = n - 1 - j;
+  // T Z T' - Z = U'CU from the last column block:
+  //   T Z_j T_jj' - Z_j = C_j - T sum_{l>j} Z_l T_jl',
+  // then by row blocks of the upper quasi-triangular T from the bottom.
+  Mat Z = U_.transpose() * C * U_;
+  Mat acc(n, 2);
+  for (auto bj = blocks_.rbegin(); bj != blocks_.rend(); ++bj) {
+    const long c = bj->start, q = bj->size, k = n - c - q;
+    auto Zj = Z.middleCols(c, q);
     if (k > 0) {
-      acc.noalias() = Z.rightCols(k) * T_.row(j).tail(k).adjoint();
-      z.noalias() -= T_.triangularView<Eigen::Upper>() * acc;
+      auto a = acc.leftCols(q);
+      a.noalias() = Z.rightCols(k) * T_.block(c, c + q, q, k).transpose();
+      Zj.noalias() -= T_.triangularView<Eigen::Upper>() * a;
+      for (const Block& b : blocks_)
+        if (b.size == 2) Zj.row(b.start + 1) -= T_(b.start + 1, b.start) * a.row(b.start);
     }
-    const std::complex<double> t = std::conj(T_(j, j));
-    for (long i = n - 1; i >= 0; --i) {
-      z(i) /= t * T_(i, i) - 1.0;
-      if (i > 0) z.head(i) -= (t * z(i)) * T_.col(i).head(i);
+    const Small Tjj_t = T_.block(c, c, q, q).transpose();
+    for (auto bi = blocks_.rbegin(); bi != blocks_.rend(); ++bi) {
+      const long r = bi->start, p = bi->size;
+      const Small W = small_stein(T_.block(r, r, p, p), Tjj_t, Zj.middleRows(r, p));
+      Zj.middleRows(r, p) = W;
+      if (r > 0) Zj.topRows(r).noalias() -= T_.block(0, r, r, p) * (W * Tjj_t);
     }
   }
-  return (U_ * Z * U_.adjoint()).real();
+  return U_ * Z * U_.transpose();
 }
 
 }  // namespace mt

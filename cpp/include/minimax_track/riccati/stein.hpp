@@ -3,12 +3,16 @@
 //     S' W S - W = C        (solve)
 //     S W S' - W = C        (solve_adjoint)
 //
-// by the complex Schur form S = U T U^H (Kitagawa's column recursion on the triangular
-// factor): O(n^3) once for the factorisation and O(n^3) per right-hand side. Used for the
-// Newton refinement of Riccati solutions and for their condition estimate.
+// by the real Schur form S = U T U' (T quasi-triangular: 1 x 1 blocks and 2 x 2 blocks for
+// complex pairs; Bartels-Stewart / Kitagawa column recursion on the blocks, each step an
+// order <= 4 system): O(n^3) once for the factorisation and O(n^3) per right-hand side,
+// all in real arithmetic (the complex Schur form cost about 4x as much). Used for the
+// Newton refinement of Riccati solutions, their condition estimate and the Lyapunov
+// certificate of stability (linalg/stability.hpp).
 #pragma once
 
 #include <complex>
+#include <vector>
 
 #include "minimax_track/linalg/linalg.hpp"
 
@@ -27,12 +31,16 @@ class SteinSolver {
   Mat solve(const Mat& C) const;
   /// W with S W S' - W = C (the adjoint operator's inverse).
   Mat solve_adjoint(const Mat& C) const;
-  /// Eigenvalues of S (the Schur form's diagonal).
-  Eigen::VectorXcd eigenvalues() const { return T_.diagonal(); }
+  /// Eigenvalues of S (of the Schur form's diagonal blocks).
+  const Eigen::VectorXcd& eigenvalues() const { return lambda_; }
 
  private:
-  using CMat = Eigen::MatrixXcd;
-  CMat T_, U_;
+  struct Block {
+    long start, size;
+  };
+  Mat T_, U_;
+  std::vector<Block> blocks_;
+  Eigen::VectorXcd lambda_;
   bool solvable_ = true;
 };
 

@@ -1,0 +1,93 @@
+// The real-Schur Stein solver: S'WS - W = C and S W S' - W = C solved to rounding on the
+// quasi-triangular form's 1 x 1 and 2 x 2 blocks in every combination, and its eigenvalues.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <random>
+
+#include "check.hpp"
+#include "minimax_track/riccati/stein.hpp"
+
+using mt::Mat;
+
+namespace {
+
+// Residual of each equation relative to the sizes of its terms (the solver is backward
+// stable in that sense; the slack of 1e-12 covers n = 60 terms and cond(U) ~ 1 twice).
+double rel_solve(const Mat& S, const Mat& W, const Mat& C) {
+  return (S.transpose() * W * S - W - C).norm() / ((S.transpose() * W * S).norm() + W.norm() + C.norm());
+}
+double rel_adjoint(const Mat& S, const Mat& Z, const Mat& C) {
+  return (S * Z * S.transpose() - Z - C).norm() / ((S * Z * S.transpose()).norm() + Z.norm() + C.norm());
+}
+
+Mat random_matrix(long n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> g;
+  Mat M(n, n);
+  for (long j = 0; j < n; ++j)
+    for (long i = 0; i < n; ++i) M(i, j) = g(gen);
+  return M;
+}
+
+// Sorted by real part then imaginary part, to compare spectra.
+Eigen::VectorXcd sorted(Eigen::VectorXcd v) {
+  std::sort(v.data(), v.data() + v.size(), [](std::complex<double> a, std::complex<double> b) {
+    return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag());
+  });
+  return v;
+}
+
+void check_case(const Mat& S, unsigned seed) {
+  const long n = S.rows();
+  const mt::SteinSolver stein(S);
+  CHECK(stein.solvable());
+  Mat C = random_matrix(n, seed + 1);
+  const Mat W = stein.solve(C), Z = stein.solve_adjoint(C);
+  CHECK(rel_solve(S, W, C) < 1e-12);
+  CHECK(rel_adjoint(S, Z, C) < 1e-12);
+  // A symmetric right-hand side has a symmetric solution (to rounding).
+  const Mat Cs = C + C.transpose();
+  const Mat Ws = stein.solve(Cs);
+  CHECK((Ws - Ws.transpose()).norm() <= 1e-12 * Ws.norm());
+  // The spectrum, against Eigen's eigensolver (well-separated random eigenvalues; 1e-10
+  // is far above their rounding and far below their spacing).
+  const Eigen::VectorXcd a = sorted(stein.eigenvalues());
+  const Eigen::VectorXcd b = sorted(Eigen::EigenSolver<Mat>(S, false).eigenvalues());
+  CHECK((a - b).norm() <= 1e-10 * std::max(1.0, b.norm()));
+}
+
+}  // namespace
+
+int main() {
+  // Random non-normal matrices (complex pairs and real eigenvalues mixed), scaled stable.
+  for (long n : {1L, 2L, 3L, 7L, 20L, 60L}) {
+    Mat S = random_matrix(n, unsigned(n));
+    const double rho = Eigen::EigenSolver<Mat>(S, false).eigenvalues().cwiseAbs().maxCoeff();
+    S *= 0.9 / rho;
+    check_case(S, unsigned(n));
+  }
+  // Only 2 x 2 blocks: rotations scaled by 0.8 and 0.95, mixed by an orthogonal similarity.
+  {
+    Mat D = Mat::Zero(4, 4);
+    D.block(0, 0, 2, 2) << 0.0, 0.8, -0.8, 0.0;
+    D.block(2, 2, 2, 2) << 0.95 * std::cos(0.3), 0.95 * std::sin(0.3), -0.95 * std::sin(0.3), 0.95 * std::cos(0.3);
+    D(0, 3) = 2.0;
+    const Mat Qo = Eigen::HouseholderQR<Mat>(random_matrix(4, 9)).householderQ();
+    check_case(Qo * D * Qo.transpose(), 9);
+  }
+  // A pair of complex eigenvalues with conj(l_i) l_j = 1 is singular: refused, or flagged.
+  {
+    Mat R(2, 2);
+    R << std::cos(0.4), std::sin(0.4), -std::sin(0.4), std::cos(0.4);
+    bool threw = false;
+    try {
+      mt::SteinSolver s(R);
+    } catch (const std::exception&) {
+      threw = true;
+    }
+    CHECK(threw);
+    CHECK(!mt::SteinSolver(R, true).solvable());
+  }
+  return mt_test::report();
+}
