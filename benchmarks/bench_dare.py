@@ -13,8 +13,13 @@ Every solution is checked: relative difference to scipy's and the relative resid
 each solver's X, computed here in numpy, so that a fast wrong answer is visible.
 
 Targets (issue 2): the MDARE at least 5x faster than scipy; no size slower than scipy.
+Targets (issue 14): mt.dare within 1.3x of the limit probe (a bare Eigen doubling loop,
+``limit_probe/dare_probe.cpp``, built with the core's flags: ``limit_probe/build.sh DIR``)
+at every size; at least 10x scipy on the MDARE and 8x at n >= 100. ``--probe DIR`` (may
+be repeated, e.g. a second build with ``EXTRA_FLAGS="-mavx2 -mfma"``) adds each probe as a
+contender; the first one is the limit of the targets.
 
-    python benchmarks/bench_dare.py [--quick]           # after pip install .
+    python benchmarks/bench_dare.py [--quick] [--sizes 50 100 200 400] [--probe DIR]
     MINIMAX_TRACK_CORE_DIR=build/<dir> PYTHONPATH=python python benchmarks/bench_dare.py
 """
 
@@ -25,6 +30,29 @@ import _timing
 
 TARGET_MDARE = 5.0   # scipy / mt on the quadrotor's MDARE
 TARGET_ANY = 1.0     # scipy / mt at every size
+TARGET_PROBE = 1.3   # mt / limit probe at every size (issue 14)
+TARGET_MDARE_14 = 10.0  # scipy / mt on the MDARE (issue 14)
+TARGET_LARGE_14 = 8.0   # scipy / mt at n >= 100 (issue 14)
+LARGE = 100
+CONTROL_MAX_N = 200  # control.dare is scipy's solver again: skipped above this (time)
+
+
+def load_probes(dirs):
+    """name -> module of each limit-probe build (benchmarks/limit_probe/build.sh DIR)."""
+    import importlib.util
+    import pathlib
+    probes = {}
+    for d in dirs:
+        files = sorted(pathlib.Path(d).glob("_dare_probe*.so"))
+        if not files:
+            raise SystemExit(f"--probe {d}: no _dare_probe*.so there (build it with "
+                             "benchmarks/limit_probe/build.sh DIR)")
+        spec = importlib.util.spec_from_file_location("_dare_probe", files[0])
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        flags = mod.flags().replace("-O3 -DNDEBUG", "").strip() or "baseline"
+        probes[f"probe[{flags}]"] = mod
+    return probes
 
 
 def quadrotor_mdare(np, sl, mt):
@@ -64,6 +92,10 @@ def residual(np, A, B, Q, R, X):
 
 def main(argv=None):
     parser = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.split("\n")[0]))
+    parser.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200],
+                        help="sizes of the random systems (default 50 100 200)")
+    parser.add_argument("--probe", action="append", default=[],
+                        help="directory of a limit-probe build (repeatable)")
     args = parser.parse_args(argv)
     blas = _timing.pin_blas_threads(args.blas_threads)
     repeats = _timing.repeats_of(args)
@@ -80,7 +112,8 @@ def main(argv=None):
 
     (Aq, Bq, Qq, Rq), gamma = quadrotor_mdare(np, sl, mt)
     cases = [(f"quadrotor MDARE n=14 m=10 indefinite (gamma={gamma:.4g})", (Aq, Bq, Qq, Rq), True)]
-    for n in (50, 100, 200):
+    probes = load_probes(args.probe)
+    for n in args.sizes:
         cases.append((f"random n={n} m={n // 5} Q=I R=I", random_system(np, n, seed=n), False))
 
     solvers = {
@@ -88,10 +121,15 @@ def main(argv=None):
         "scipy": lambda A, B, Q, R: sl.solve_discrete_are(A, B, Q, R),
         "control": lambda A, B, Q, R: control.dare(A, B, Q, R)[0],
     }
+    for name, mod in probes.items():
+        solvers[name] = lambda A, B, Q, R, mod=mod: mod.doubling(A, B, Q, R)
+    probe_names = list(probes)
     rows, ok_all, failures = [], True, []
     for label, (A, B, Q, R), is_mdare in cases:
         X = {}
         for name, solve in solvers.items():
+            if name == "control" and A.shape[0] > CONTROL_MAX_N:
+                continue
             try:
                 X[name] = solve(A, B, Q, R)
             except Exception as e:  # a failing solver is reported, not fatal
@@ -106,12 +144,12 @@ def main(argv=None):
         resid = {name: residual(np, A, B, Q, R, Xn) for name, Xn in X.items()}
         fns = {name: (lambda s=solve: s(A, B, Q, R)) for name, solve in solvers.items() if name in X}
         t = _timing.measure(fns, repeats, min_sample=0.01 if args.quick else 0.03)
-        rows.append((label, dict(t=t, agree=agree, resid=resid, iters=info.iterations,
+        rows.append((label, dict(t=t, agree=agree, resid=resid, iters=info.iterations, n=A.shape[0],
                                  cond=info.condition), is_mdare))
 
     print()
     print(f"{'case':<48} {'mt.dare':>11} {'scipy':>11} {'control':>11} "
-          f"{'scipy/mt':>9} {'control/mt':>10}")
+          f"{'scipy/mt':>9} {'control/mt':>10}" + "".join(f" {p:>22} {'mt/probe':>9}" for p in probe_names))
     for label, r, _ in rows:
         if r is None:
             print(f"{label:<48} (a solver failed, see below)")
@@ -122,7 +160,9 @@ def main(argv=None):
                  for k in ("mt.dare", "scipy", "control")]
         ratio_s = t["scipy"]["median"] / tm
         ratio_c = f"{t['control']['median'] / tm:10.1f}" if "control" in t else "       n/a"
-        print(f"{label:<48} {cells[0]:>11} {cells[1]:>11} {cells[2]:>11} {ratio_s:9.1f} {ratio_c}")
+        pcells = "".join(f" {_timing.fmt_time(t[p]['median']):>22} {tm / t[p]['median']:9.2f}"
+                         if p in t else f" {'failed':>22} {'n/a':>9}" for p in probe_names)
+        print(f"{label:<48} {cells[0]:>11} {cells[1]:>11} {cells[2]:>11} {ratio_s:9.1f} {ratio_c}{pcells}")
 
     print()
     print("agreement (||X - X_scipy||_F / ||X_scipy||_F) and relative residuals "
@@ -133,7 +173,7 @@ def main(argv=None):
         a = ", ".join(f"{k} {v:.1e}" for k, v in r["agree"].items())
         s = ", ".join(f"{k} {v:.1e}" for k, v in r["resid"].items())
         print(f"  {label}: diff {a}; residual {s}; mt doublings {r['iters']}, "
-              f"cond(I + G H) up to {r['cond']:.1e}")
+              f"equation condition {r['cond']:.1e}")
     for f in failures:
         print("  FAILURE:", f)
 
@@ -149,6 +189,17 @@ def main(argv=None):
                              f"{ratio:.1f}x"))
         verdicts.append((f"{label.split(' (')[0]}: not slower than scipy", ratio >= TARGET_ANY,
                          f"{ratio:.1f}x"))
+        n = r["n"]
+        if is_mdare:
+            verdicts.append((f"MDARE >= {TARGET_MDARE_14:g}x faster than scipy (issue 14)",
+                             ratio >= TARGET_MDARE_14, f"{ratio:.1f}x"))
+        elif n >= LARGE:
+            verdicts.append((f"{label.split(' (')[0]}: >= {TARGET_LARGE_14:g}x faster than scipy "
+                             "(issue 14)", ratio >= TARGET_LARGE_14, f"{ratio:.1f}x"))
+        if probe_names and probe_names[0] in r["t"]:
+            slow = r["t"]["mt.dare"]["median"] / r["t"][probe_names[0]]["median"]
+            verdicts.append((f"{label.split(' (')[0]}: within {TARGET_PROBE:g}x of {probe_names[0]} "
+                             "(issue 14)", slow <= TARGET_PROBE, f"{slow:.2f}x"))
         verdicts.append((f"{label.split(' (')[0]}: mt agrees with scipy to 1e-6", not bad,
                          f"{r['agree']['mt.dare']:.1e}"))
     for text, ok, value in verdicts:

@@ -21,7 +21,7 @@ StabilityCheck check_stable(const Mat& S) {
   return check_stable(S, SteinSolver(S, /*allow_singular=*/true));
 }
 
-StabilityCheck check_stable(const Mat& S, const SteinSolver& stein) {
+StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identity_solution) {
   StabilityCheck c;
   const long n = S.rows();
   if (n == 0) return c;
@@ -35,8 +35,12 @@ StabilityCheck check_stable(const Mat& S, const SteinSolver& stein) {
   c.stable = false;
   c.bound = INFINITY;
   if (!(c.radius < 1.0) || !stein.solvable()) return c;
-  Mat W = stein.solve(-Mat::Identity(n, n));
+  // U'(-I)U = -I: the equation starts in the Schur basis; one change of basis back.
+  Mat Y = stein.solve_schur(-Mat::Identity(n, n));
+  const Mat& U = stein.schur_vectors();
+  Mat W = U * Y * U.transpose();
   W = 0.5 * (W + W.transpose()).eval();
+  if (identity_solution) *identity_solution = std::move(Y);
   Mat E = S.transpose() * W * S - W;
   E.diagonal().array() += 1.0;
   // Rounding of forming E, entrywise: |fl(S'WS) - S'WS| <= gamma |S'| |W| |S|.

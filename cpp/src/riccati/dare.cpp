@@ -164,13 +164,14 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
 // Stability of the closed loop with a rounding margin: the doubling bound when it proves
 // it, else the Lyapunov certificate (on the caller's factorisation of Ac when given).
 StabilityCheck closed_loop_stability(const Mat& Ac, double bound,
-                                     const SteinSolver* stein = nullptr) {
+                                     const SteinSolver* stein = nullptr,
+                                     Mat* identity_solution = nullptr) {
   if (bound < 1.0) {
     StabilityCheck c;
     c.radius = c.bound = bound;
     return c;
   }
-  return stein ? check_stable(Ac, *stein) : check_stable(Ac);
+  return stein ? check_stable(Ac, *stein, identity_solution) : check_stable(Ac);
 }
 
 }  // namespace
@@ -241,14 +242,17 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   // Without the doubling bound the certificate needs the factorisation (when the Schur
   // form failed, check_stable(Ac) raises that failure as before).
   if (!(res.closed_loop_radius < 1.0) && !stein) factor();
-  StabilityCheck st = closed_loop_stability(ev.Ac, res.closed_loop_radius, stein.get());
+  Mat y_identity;  // the certificate's Stein solve, reused by the condition estimate
+  StabilityCheck st = closed_loop_stability(ev.Ac, res.closed_loop_radius, stein.get(), &y_identity);
   // The certificate proves the computed closed loop stable. Whether X is the stabilising
   // solution of the given data is another matter near the circle: X (and so Ac) carries the
   // equation's error cond * eps, which can exceed the distance to the circle (a unit-circle
   // pair of the pencil split by rounding). Then the condition and the data's modes decide.
   if (st.stable && (opt.estimate_condition || st.radius > 1.0 - kConditionRadius)) {
     if (!stein) factor();
-    res.condition = solvable() ? dare_condition(A, B, Q, R, res.X, ev, *stein) : INFINITY;
+    res.condition = solvable() ? dare_condition(A, B, Q, R, res.X, ev, *stein,
+                                                y_identity.size() ? &y_identity : nullptr)
+                               : INFINITY;
     const double eps = std::numeric_limits<double>::epsilon();
     const double acn = std::max(ev.Ac.norm(), 1e-300);
     const double feedback = ev.K.size() ? B.norm() * ev.K.norm() / acn : 0.0;

@@ -10,35 +10,39 @@ namespace {
 constexpr int kPowerSteps = 2;
 }  // namespace
 
-double stein_inverse_norm(const SteinSolver& stein, long n) {
+double stein_inverse_norm(const SteinSolver& stein, long n, const Mat* identity_solution) {
   if (n == 0) return 0.0;
-  // Symmetric start with weight on every entry, so no dominant direction is missed by symmetry.
-  Mat C = Mat::Constant(n, n, 1.0) + Mat::Identity(n, n);
-  C /= C.norm();
+  // Power steps on Omega^-* Omega^-1 in the Schur basis (Frobenius norms are orthogonally
+  // invariant, so no change of basis is needed): solve, adjoint, solve, ... ending on a
+  // solve, each O(n^2) per column. The start is I / sqrt(n) (I in every basis): the
+  // operator and its adjoint are positive (Omega^-1 C = sum_k Ac'^k C Ac^k), so their
+  // dominant singular direction is semidefinite and I, inside that cone, has a component
+  // along it (trace V > 0). The Lyapunov certificate's solution of T'YT - Y = -I is that
+  // first solve up to sign and scale (norms and the next direction do not see the sign).
+  const double scale = 1.0 / std::sqrt(double(n));
+  Mat W = identity_solution ? Mat(*identity_solution * scale)
+                            : stein.solve_schur(Mat::Identity(n, n) * scale);
   double est = 0.0;
-  // Power steps on Omega^-* Omega^-1: solve, adjoint, solve, ... ending on a solve (each
-  // O(n^3) complex, the estimate's whole cost). The start is rich in the dominant direction
-  // (the operator is positive), so kPowerSteps solves already give the norm within 2x.
   for (int k = 0; k < kPowerSteps; ++k) {
-    Mat W = stein.solve(C);
+    if (k > 0) W = stein.solve_schur(W);
     const double nw = W.norm();
     if (!(nw > 0.0) || !std::isfinite(nw)) return std::isfinite(nw) ? est : nw;
     const double prev = est;
     est = std::max(est, nw);  // ||Omega^-1 C|| with ||C|| = 1
     if (k + 1 == kPowerSteps || (k > 0 && est <= prev * (1.0 + 1e-3))) break;
-    C = stein.solve_adjoint(W / nw);
-    const double nc = C.norm();
+    W = stein.solve_adjoint_schur(W / nw);
+    const double nc = W.norm();
     if (!(nc > 0.0) || !std::isfinite(nc)) break;
-    C /= nc;
+    W /= nc;
   }
   return est;
 }
 
 double dare_condition(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& X,
-                      const DareEvaluation& ev, const SteinSolver& stein) {
+                      const DareEvaluation& ev, const SteinSolver& stein, const Mat* identity_solution) {
   const double nx = X.norm();
   if (nx == 0.0) return 1.0;
-  const double inv = stein_inverse_norm(stein, A.rows());
+  const double inv = stein_inverse_norm(stein, A.rows(), identity_solution);
   const double nk = ev.K.size() ? ev.K.norm() : 0.0;
   const double xac = (X * ev.Ac).norm();
   const double data = Q.norm() + nk * nk * (R.size() ? R.norm() : 0.0) +

@@ -42,6 +42,7 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
     throw Error(ErrorCode::kBreakdown, "Stein equation: the Schur form of the closed loop failed");
   T_ = schur.matrixT();
   U_ = schur.matrixU();
+  Tt_ = T_.transpose();  // solve() walks T by rows: contiguous as the columns of T'
   // Diagonal blocks: 2 x 2 where the subdiagonal is nonzero (Eigen splits real pairs).
   lambda_.resize(n);
   for (long i = 0; i < n;) {
@@ -72,13 +73,22 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
 }
 
 Mat SteinSolver::solve(const Mat& C) const {
+  if (T_.rows() == 0) return Mat(0, 0);
+  return U_ * solve_schur(U_.transpose() * C * U_) * U_.transpose();
+}
+
+Mat SteinSolver::solve_adjoint(const Mat& C) const {
+  if (T_.rows() == 0) return Mat(0, 0);
+  return U_ * solve_adjoint_schur(U_.transpose() * C * U_) * U_.transpose();
+}
+
+Mat SteinSolver::solve_schur(Mat Y) const {
   const long n = T_.rows();
   if (n == 0) return Mat(0, 0);
-  // T'YT - Y = U'CU by column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
+  // T'YT - Y = C by column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
   //   T' Y_j T_jj - Y_j = C_j - T' sum_{l<j} Y_l T_lj,
   // then by row blocks i of the lower quasi-triangular T', each an order <= 4 system, the
   // solved block updating the rows below in place.
-  Mat Y = U_.transpose() * C * U_;
   Mat acc(n, 2);
   for (const Block& bj : blocks_) {
     const long c = bj.start, q = bj.size;
@@ -86,7 +96,7 @@ Mat SteinSolver::solve(const Mat& C) const {
     if (c > 0) {
       auto a = acc.leftCols(q);
       a.noalias() = Y.leftCols(c) * T_.block(0, c, c, q);
-      Yj.noalias() -= T_.transpose().triangularView<Eigen::Lower>() * a;
+      Yj.noalias() -= Tt_.triangularView<Eigen::Lower>() * a;
       // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
       for (const Block& b : blocks_)
         if (b.size == 2) Yj.row(b.start) -= T_(b.start + 1, b.start) * a.row(b.start + 1);
@@ -97,19 +107,18 @@ Mat SteinSolver::solve(const Mat& C) const {
       const Small Z = small_stein(T_.block(r, r, p, p).transpose(), Tjj, Yj.middleRows(r, p));
       Yj.middleRows(r, p) = Z;
       const long rest = n - r - p;
-      if (rest > 0) Yj.bottomRows(rest).noalias() -= T_.block(r, r + p, p, rest).transpose() * (Z * Tjj);
+      if (rest > 0) Yj.bottomRows(rest).noalias() -= Tt_.block(r + p, r, rest, p) * (Z * Tjj);
     }
   }
-  return U_ * Y * U_.transpose();
+  return Y;
 }
 
-Mat SteinSolver::solve_adjoint(const Mat& C) const {
+Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
   const long n = T_.rows();
   if (n == 0) return Mat(0, 0);
-  // T Z T' - Z = U'CU from the last column block:
+  // T Z T' - Z = C from the last column block:
   //   T Z_j T_jj' - Z_j = C_j - T sum_{l>j} Z_l T_jl',
   // then by row blocks of the upper quasi-triangular T from the bottom.
-  Mat Z = U_.transpose() * C * U_;
   Mat acc(n, 2);
   for (auto bj = blocks_.rbegin(); bj != blocks_.rend(); ++bj) {
     const long c = bj->start, q = bj->size, k = n - c - q;
@@ -129,7 +138,7 @@ Mat SteinSolver::solve_adjoint(const Mat& C) const {
       if (r > 0) Zj.topRows(r).noalias() -= T_.block(0, r, r, p) * (W * Tjj_t);
     }
   }
-  return U_ * Z * U_.transpose();
+  return Z;
 }
 
 }  // namespace mt

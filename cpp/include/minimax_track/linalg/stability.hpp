@@ -30,7 +30,10 @@ struct StabilityCheck {
 StabilityCheck check_stable(const Mat& S);
 
 /// The same on an existing factorisation: stein = SteinSolver(S, allow_singular = true),
-/// so that a caller who also solves Stein equations with S factors it once.
-StabilityCheck check_stable(const Mat& S, const SteinSolver& stein);
+/// so that a caller who also solves Stein equations with S factors it once. When
+/// identity_solution is given and the certificate was tried, it receives Y with
+/// T'YT - Y = -I in the solver's Schur basis (the condition estimate's first solve,
+/// riccati/dare_condition.hpp); otherwise it is left alone.
+StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identity_solution = nullptr);
 
 }  // namespace mt

@@ -19,11 +19,14 @@
 namespace mt {
 
 /// ||Omega^-1|| for the closed loop factored in `stein` (lower bound, usually within 2x).
-double stein_inverse_norm(const SteinSolver& stein, long n);
+/// identity_solution: Y with T'YT - Y = -I in stein's Schur basis when the caller has it
+/// (check_stable's), which saves the first of the three solves.
+double stein_inverse_norm(const SteinSolver& stein, long n, const Mat* identity_solution = nullptr);
 
 /// The relative condition number above. Preconditions: ev = evaluate_dare(A, B, Q, R, S, X)
 /// with a stable ev.Ac factored in `stein`.
 double dare_condition(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& X,
-                      const DareEvaluation& ev, const SteinSolver& stein);
+                      const DareEvaluation& ev, const SteinSolver& stein,
+                      const Mat* identity_solution = nullptr);
 
 }  // namespace mt

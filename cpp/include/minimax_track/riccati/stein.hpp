@@ -31,6 +31,13 @@ class SteinSolver {
   Mat solve(const Mat& C) const;
   /// W with S W S' - W = C (the adjoint operator's inverse).
   Mat solve_adjoint(const Mat& C) const;
+  /// The same equations in the Schur basis S = U T U' (T'YT - Y = C, T Z T' - Z = C; the
+  /// solutions of the above are U Y U' and U Z U' for U'CU): no O(n^3) change of basis, for
+  /// callers that only need norms (orthogonally invariant) or chain solves.
+  Mat solve_schur(Mat C) const;
+  Mat solve_adjoint_schur(Mat C) const;
+  /// The orthogonal factor U of the Schur form.
+  const Mat& schur_vectors() const { return U_; }
   /// Eigenvalues of S (of the Schur form's diagonal blocks).
   const Eigen::VectorXcd& eigenvalues() const { return lambda_; }
 
@@ -38,7 +45,7 @@ class SteinSolver {
   struct Block {
     long start, size;
   };
-  Mat T_, U_;
+  Mat T_, U_, Tt_;
   std::vector<Block> blocks_;
   Eigen::VectorXcd lambda_;
   bool solvable_ = true;
