@@ -26,7 +26,7 @@ void symmetrize(Mat& X) { X = 0.5 * (X + X.transpose()).eval(); }
 constexpr double kDoublingMaxCondR = 1e8;
 // A residual above this (relative), or above n eps (the rounding of the residual's own n-term
 // products), is worth a Newton step; below it rounding dominates and a step (one Schur form
-// and a Stein solve, O(n^3) complex) buys nothing.
+// and a Stein solve, O(n^3)) buys nothing.
 constexpr double kRefineResidual = 1e-14;
 // Closed loops with a radius above 1 - this get the condition-aware stability test even
 // when no condition estimate was asked for.

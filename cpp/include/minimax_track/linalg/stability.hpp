@@ -25,7 +25,7 @@ struct StabilityCheck {
   std::string describe() const;
 };
 
-/// Certifies S stable (see above). Preconditions: S square and finite. Costs a complex
+/// Certifies S stable (see above). Preconditions: S square and finite. Costs a real
 /// Schur form and one Stein solve, O(n^3).
 StabilityCheck check_stable(const Mat& S);
 

@@ -6,7 +6,7 @@
 // by the real Schur form S = U T U' (T quasi-triangular: 1 x 1 blocks and 2 x 2 blocks for
 // complex pairs; Bartels-Stewart / Kitagawa column recursion on the blocks, each step an
 // order <= 4 system): O(n^3) once for the factorisation and O(n^3) per right-hand side,
-// all in real arithmetic (the complex Schur form cost about 4x as much). Used for the
+// all in real arithmetic (the complex Schur form and its solves cost 3-5x as much: issue 14). Used for the
 // Newton refinement of Riccati solutions, their condition estimate and the Lyapunov
 // certificate of stability (linalg/stability.hpp).
 #pragma once
