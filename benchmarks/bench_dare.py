@@ -156,7 +156,8 @@ def main(argv=None):
             continue
         t = r["t"]
         tm = t["mt.dare"]["median"]
-        cells = [_timing.fmt_time(t[k]["median"]) if k in t else "   failed  "
+        cells = [_timing.fmt_time(t[k]["median"]) if k in t else
+                 ("  skipped  " if k == "control" and r["n"] > CONTROL_MAX_N else "   failed  ")
                  for k in ("mt.dare", "scipy", "control")]
         ratio_s = t["scipy"]["median"] / tm
         ratio_c = f"{t['control']['median'] / tm:10.1f}" if "control" in t else "       n/a"
