@@ -15,9 +15,9 @@ each solver's X, computed here in numpy, so that a fast wrong answer is visible.
 Targets (issue 2): the MDARE at least 5x faster than scipy; no size slower than scipy.
 Targets (issue 14): mt.dare within 1.3x of the limit probe (a bare Eigen doubling loop,
 ``limit_probe/dare_probe.cpp``, built with the core's flags: ``limit_probe/build.sh DIR``)
-at every size; at least 10x scipy on the MDARE and 8x at n >= 100. ``--probe DIR`` (may
-be repeated, e.g. a second build with ``EXTRA_FLAGS="-mavx2 -mfma"``) adds each probe as a
-contender; the first one is the limit of the targets.
+at every size; at least 10x scipy on the MDARE and 8x at n >= 100. ``--probe DIR`` adds
+the probe as a contender (one per run: CPython loads one extension per name; time a build
+with ``EXTRA_FLAGS="-mavx2 -mfma"`` in a second run).
 
     python benchmarks/bench_dare.py [--quick] [--sizes 50 100 200 400] [--probe DIR]
     MINIMAX_TRACK_CORE_DIR=build/<dir> PYTHONPATH=python python benchmarks/bench_dare.py
@@ -51,6 +51,10 @@ def load_probes(dirs):
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
         flags = mod.flags().replace("-O3 -DNDEBUG", "").strip() or "baseline"
+        if f"probe[{flags}]" in probes or mod.__file__ != str(files[0]):
+            # CPython keeps one extension module per init name and process.
+            raise SystemExit(f"--probe {d}: a second limit probe cannot be loaded into the same "
+                             "process; time each build in its own run")
         probes[f"probe[{flags}]"] = mod
     return probes
 
@@ -95,7 +99,7 @@ def main(argv=None):
     parser.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200],
                         help="sizes of the random systems (default 50 100 200)")
     parser.add_argument("--probe", action="append", default=[],
-                        help="directory of a limit-probe build (repeatable)")
+                        help="directory of a limit-probe build")
     args = parser.parse_args(argv)
     blas = _timing.pin_blas_threads(args.blas_threads)
     repeats = _timing.repeats_of(args)
