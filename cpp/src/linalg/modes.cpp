@@ -4,42 +4,60 @@
 #include <sstream>
 
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/schur_reorder.hpp"
 
 namespace mt {
 
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus, double rtol) {
   using CMat = Eigen::MatrixXcd;
+  using Cplx = std::complex<double>;
   const long n = A.rows();
   std::vector<Mode> modes;
   if (n == 0) return modes;
-  Eigen::VectorXcd ev = Eigen::EigenSolver<Mat>(A, false).eigenvalues();
+  // One complex Schur form A = U T U^H for all modes: the tested eigenvalues are moved to the
+  // trailing block T22 (k x k). A left eigenvector of A for an eigenvalue of T22 that T11 does
+  // not share is U [0; y2] with y2 one of T22's, so the PBH test of each mode is a k x k
+  // problem: O(n^3) once instead of an (n + m) x n SVD per eigenvalue.
+  Eigen::ComplexSchur<CMat> schur(A.cast<Cplx>());
+  CMat T = schur.matrixT(), U = schur.matrixU();
+  const Eigen::VectorXcd ev = T.diagonal();
   const double bn = B.size() ? B.norm() : 0.0;
   Mat Bs = bn > 0 ? Mat(B / bn) : Mat::Zero(n, std::max<long>(B.cols(), 1));
   const double tol = rtol * std::max(1.0, A.norm());
-  std::vector<bool> used(n, false);
+  // Clusters: a Jordan block of size k spreads its eigenvalue by about eps^(1/k); the mean
+  // is accurate. A cluster is tested (all its members moved) when its mean is.
+  std::vector<bool> used(n, false), tested(n, false);
+  std::vector<Cplx> means;
   for (long i = 0; i < n; ++i) {
     if (used[i]) continue;
-    std::complex<double> sum = 0.0;
-    long cnt = 0;
+    std::vector<long> members;
+    Cplx sum = 0.0;
     for (long j = i; j < n; ++j) {
       if (!used[j] && std::abs(ev(j) - ev(i)) <= 1e-3 * std::max(1.0, std::abs(ev(i)))) {
         used[j] = true;
         sum += ev(j);
-        ++cnt;
+        members.push_back(j);
       }
     }
-    std::complex<double> mu = sum / double(cnt);
+    Cplx mu = sum / double(members.size());
     if (std::abs(mu.imag()) < 1e-9 * std::max(1.0, std::abs(mu))) mu = mu.real();
     if (mu.imag() < 0.0 || std::abs(mu) < min_modulus) continue;
-    // w^H [mu I - A, B] = 0  <=>  [(mu I - A)^H; B^H] w = 0
-    CMat M(n + Bs.cols(), n);
-    M << (mu * CMat::Identity(n, n) - A.cast<std::complex<double>>()).adjoint(),
-        Bs.transpose().cast<std::complex<double>>();
+    for (long j : members) tested[j] = true;
+    means.push_back(mu);
+  }
+  if (means.empty()) return modes;
+  const long k = schur_move_to_end(T, U, tested);
+  const CMat T22 = T.bottomRightCorner(k, k), U2 = U.rightCols(k);
+  const CMat B2 = U2.adjoint() * Bs.cast<Cplx>();
+  for (const Cplx& mu : means) {
+    // y^H [mu I - T22, B2] = 0  <=>  [(mu I - T22)^H; B2^H] y = 0
+    CMat M(k + B2.cols(), k);
+    M << (mu * CMat::Identity(k, k) - T22).adjoint(), B2.adjoint();
     Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
     const auto& s = svd.singularValues();
-    for (long k = 0; k < n; ++k) {
-      double sk = k < s.size() ? s(k) : 0.0;
-      if (sk <= tol) modes.push_back({mu, svd.matrixV().col(k).cwiseAbs()});
+    for (long j = 0; j < k; ++j) {
+      double sj = j < s.size() ? s(j) : 0.0;
+      if (sj <= tol) modes.push_back({mu, (U2 * svd.matrixV().col(j)).cwiseAbs()});
     }
   }
   return modes;

@@ -4,6 +4,7 @@
 
 #include "check.hpp"
 #include "minimax_track/linalg/modes.hpp"
+#include "minimax_track/linalg/schur_reorder.hpp"
 
 using mt::Mat;
 
@@ -31,5 +32,49 @@ int main() {
   if (!rot.empty()) CHECK(std::abs(rot[0].eigenvalue - std::complex<double>(0, 1)) <= 1e-12);
   // An unnamed state is called x<i> in messages.
   CHECK(mt::describe_modes(modes, {}) == "lambda = 2 along x0");
+  {
+    // A non-normal 6 x 6 A = S J S^-1 with a mode 1.2 (a Jordan pair at 1, a rotation, and a
+    // stable mode) and B orthogonal to the left eigenvector of 1.2 only: exactly that mode is
+    // unreachable, along |w| for w the left eigenvector (row of S^-1), normalised.
+    Mat J = Mat::Zero(6, 6);
+    J(0, 0) = 1.2;
+    J(1, 1) = 1.0;
+    J(1, 2) = 1.0;
+    J(2, 2) = 1.0;
+    J(3, 3) = 0.6;
+    J(3, 4) = -0.8;
+    J(4, 3) = 0.8;
+    J(4, 4) = 0.6;
+    J(5, 5) = 0.3;
+    Mat S(6, 6);
+    S << 1, 2, 0, 1, 0, 3, 0, 1, 1, 0, 2, 1, 1, 0, 3, 1, 1, 0, 2, 1, 0, 4, 0, 1, 0, 0, 1, 1, 5,
+        2, 1, 1, 0, 0, 1, 2;
+    const Mat Si = S.inverse();
+    const Mat A6 = S * J * Si;
+    const mt::Vec w = Si.row(0).transpose();
+    // B spans the complement of w (B' w = 0) inside a random-looking 2-column range.
+    Mat B6(6, 2);
+    B6 << 1, 0, 2, 1, 0, 1, 1, 3, 1, 1, 0, 2;
+    B6 -= w * (w.transpose() * B6) / w.squaredNorm();
+    auto m6 = mt::unreachable_modes(A6, B6, 0.9);
+    CHECK(m6.size() == 1);
+    if (!m6.empty()) {
+      CHECK(std::abs(m6[0].eigenvalue - 1.2) <= 1e-10);
+      CHECK((m6[0].direction - w.cwiseAbs() / w.norm()).norm() <= 1e-10);
+    }
+    // Every mode of modulus >= 0.9 is tested (the Jordan pair and the rotation too): with a
+    // null B all three clusters are unreachable, the rotation counted once.
+    CHECK(mt::unreachable_modes(A6, Mat::Zero(6, 1), 0.9).size() == 3);
+
+    // The reordering keeps A = U T U^H, T upper triangular, and puts the selection last.
+    Eigen::ComplexSchur<Eigen::MatrixXcd> schur(A6.cast<std::complex<double>>());
+    Eigen::MatrixXcd T = schur.matrixT(), U = schur.matrixU();
+    std::vector<bool> sel(6, false);
+    for (long i = 0; i < 6; ++i) sel[i] = std::abs(T(i, i)) < 0.5;  // the mode 0.3
+    CHECK(mt::schur_move_to_end(T, U, sel) == 1);
+    CHECK(std::abs(T(5, 5) - 0.3) <= 1e-12);
+    CHECK((U * T * U.adjoint() - A6.cast<std::complex<double>>()).norm() <= 1e-12 * A6.norm());
+    CHECK(T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+  }
   return mt_test::report();
 }

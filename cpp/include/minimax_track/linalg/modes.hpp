@@ -16,8 +16,9 @@ struct Mode {
   Vec direction;  ///< |entries| of a unit left null vector w: w^H [lambda I - A, B] = 0
 };
 
-/// Modes of A with |lambda| >= min_modulus that B does not reach. The test is done at the
-/// mean of each eigenvalue cluster (a Jordan block of size k spreads its eigenvalue by
+/// Modes of A with |lambda| >= min_modulus that B does not reach, tested on one complex Schur
+/// form with those modes moved to its trailing block (O(n^3) once; O(k^3) per mode for k
+/// tested eigenvalues). The test is done at the mean of each eigenvalue cluster (a Jordan block of size k spreads its eigenvalue by
 /// about eps^(1/k), the mean is accurate), with rank tolerance rtol relative to
 /// max(1, ||A||). B is scaled by its norm first (only its range matters). A null B
 /// (no columns or zero) reaches nothing.
