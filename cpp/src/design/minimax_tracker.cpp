@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "minimax_track/design/gamma_search.hpp"
 #include "minimax_track/design/result.hpp"
 #include "minimax_track/design/step_error.hpp"
 #include "minimax_track/linalg/cancel.hpp"
@@ -52,6 +53,9 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
     return fail(GammaFailure::kMdare, NAN, e.what());
   }
   const Mat& P = sol.X;
+  // The margins the search interpolates (GammaTrial::margins), each > 0 where it holds.
+  auto set_margin = [&](GammaFailure c, double m) { t.margins[int(c) - 1] = m; };
+  set_margin(GammaFailure::kMdare, 1.0 - sol.closed_loop_radius);
   // (1) the solution is stabilising for the game (control and worst-case disturbance)
   if (!sol.stabilizing)
     return fail(GammaFailure::kMdare, sol.closed_loop_radius,
@@ -59,11 +63,18 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
                     fmt(sol.closed_loop_radius));
   // (2) P >= 0
   double pmin = min_eig_relative(P);
+  set_margin(GammaFailure::kPsd, pmin + opt.tol.solution_psd);
   if (!(pmin >= -opt.tol.solution_psd))
     return fail(GammaFailure::kPsd, pmin,
                 "P not positive semidefinite: lambda_min/|lambda|_max = " + fmt(pmin));
   // (3) the disturbance player's Hessian gamma^2 Rd - Bd' P Bd > 0 (ERRATA N3)
   double hmin = hessian_min_eig(P, Bd, Rd, gamma);
+  // As a ratio of gamma^2 (not hmin, which flattens far above the root): nearly linear in
+  // gamma near the smallest gamma on the quadrotor and on random plants, so secant steps
+  // converge fast.
+  // (lambda_max <= 0: the Hessian is definite at every gamma, an infinite margin).
+  const double lam = hessian_gamma_sq(P, Bd, Rd);
+  set_margin(GammaFailure::kHessian, lam > 0.0 ? gamma * gamma / lam - 1.0 : INFINITY);
   if (!(hmin > opt.tol.definite))
     return fail(GammaFailure::kHessian, hmin,
                 "gamma^2 Rd - Bd' P Bd not positive definite: lambda_min / (gamma^2 ||Rd||) = " +
@@ -72,6 +83,7 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   Mat W = Mat::Identity(n, n) + M * P;
   Mat Kx2 = Ru.llt().solve(B.transpose() * P * W.partialPivLu().solve(phi));
   double rho2 = spectral_radius(phi - B * Kx2);
+  set_margin(GammaFailure::kPhi2Stable, 1.0 - rho2);
   if (!(rho2 < 1.0))
     return fail(GammaFailure::kPhi2Stable, rho2, "phi - B Kx2 not stable: spectral radius " + fmt(rho2));
   t.feasible = true;
@@ -88,64 +100,13 @@ double hessian_min_eig(const Mat& P, const Mat& Bd, const Mat& Rd, double gamma)
   return es.eigenvalues()(0) / (gamma * gamma * Rd.norm());
 }
 
-GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
-                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt) {
-  GammaSearchResult res;
-  auto trial = [&](double g) {
-    check_cancelled();
-    Mat P, K, M;
-    GammaTrial t = evaluate_gamma(phi, B, Bd, Q, Ru, Rd, g, opt, &P, &K, &M);
-    res.log.push_back(t);
-    if (t.feasible && (res.gamma == 0.0 || g < res.gamma)) {
-      res.gamma = g;
-      res.P = P;
-      res.Kx2 = K;
-      res.M = M;
-    }
-    return t.feasible;
-  };
-  // Start from the Hessian's bound at gamma = inf: P grows as gamma falls, so
-  // gamma^2 Rd > Bd' P_lqr Bd is necessary. That gives a good first bracket.
-  double g0 = 1.0;
-  try {
-    DareOptions dopt = opt.dare;
-    Mat Pl = solve_dare_sda(phi, B * Ru.llt().solve(B.transpose()), Q, dopt).X;
-    Mat Hb = Rd.llt().matrixL().solve(Bd.transpose() * Pl * Bd);
-    Hb = Rd.llt().matrixL().solve(Hb.transpose()).eval();
-    double lam = Eigen::SelfAdjointEigenSolver<Mat>(0.5 * (Hb + Hb.transpose()),
-                                                     Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-    if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
-  } catch (const Error&) {
-  }
-  g0 = std::min(std::max(g0, opt.gamma_min), opt.gamma_max);
-  double hi = g0 * 1.01, lo = 0.0;
-  while (!trial(hi)) {
-    lo = hi;
-    if (hi >= opt.gamma_max) {
-      const GammaTrial& last = res.log.back();
-      throw Error(ErrorCode::kInfeasible,
-                  "no feasible gamma up to gamma_max = " + fmt(opt.gamma_max) +
-                      ": the last trial failed '" + to_string(last.failed) + "' (" + last.detail + ")");
-    }
-    hi = std::min(hi * 4.0, opt.gamma_max);
-  }
-  if (lo == 0.0) {
-    lo = hi;
-    while (lo > opt.gamma_min) {
-      lo = std::max(lo / 4.0, opt.gamma_min);
-      if (!trial(lo)) break;
-      hi = lo;
-    }
-    if (res.log.back().feasible) {  // feasible down to gamma_min
-      return res;
-    }
-  }
-  for (int k = 0; k < 200 && hi - lo > opt.gamma_tol * hi; ++k) {
-    double mid = 0.5 * (lo + hi);
-    if (trial(mid)) hi = mid;
-    else lo = mid;
-  }
-  return res;
+double hessian_gamma_sq(const Mat& P, const Mat& Bd, const Mat& Rd) {
+  Eigen::LLT<Mat> L(Rd);
+  Mat Hb = L.matrixL().solve(Bd.transpose() * P * Bd);
+  Hb = L.matrixL().solve(Hb.transpose()).eval();
+  return Eigen::SelfAdjointEigenSolver<Mat>(0.5 * (Hb + Hb.transpose()), Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
 }
 
 namespace {

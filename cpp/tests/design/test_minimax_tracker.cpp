@@ -6,6 +6,7 @@
 #include "check.hpp"
 #include "plants.hpp"
 #include "minimax_track/design/design.hpp"
+#include "minimax_track/design/gamma_search.hpp"
 #include "minimax_track/design/minimax_tracker.hpp"
 
 using mt::Mat;

@@ -1,0 +1,50 @@
+// The smallest feasible gamma of step 5 (Section V; ERRATA N3, N4). Feasibility is taken to
+// be monotone in gamma (as the paper's bisection does). The search brackets it by factors of
+// 4 from the LQ tracker's Hessian bound, then shrinks the bracket [lo, hi] (lo infeasible,
+// hi feasible) until hi - lo <= gamma_tol hi, proposing each trial by:
+//   1. when lo's failed condition has a margin there (GammaTrial::margins), that condition
+//      binds: the secant through the two trials where its margin is smallest in modulus
+//      (trials count only where it was evaluated on the stabilising branch: feasible, or
+//      failed exactly that condition), else regula falsi between lo and hi;
+//   2. else (no stabilising solution at lo, say) the secant of the feasible side's margins
+//      of the Hessian (ERRATA N3), of the MDARE's stability (its 1 - rho squared: a
+//      closed-loop pair meets the circle like a square root) and of phi2's, whichever root
+//      in the bracket is largest (fails first going down);
+//   3. else, or when the margin does not behave (the bracket did not halve in two steps and
+//      the margin did not halve in the last one), bisection.
+// A proposal is kept 0.45 gamma_tol lo inside the bracket, so that a converged estimate
+// closes it with one trial on the other side of the root. Every trial is logged.
+#pragma once
+
+#include <vector>
+
+#include "minimax_track/design/minimax_tracker.hpp"
+
+namespace mt {
+
+struct GammaSearchResult {
+  double gamma = 0.0;  ///< smallest feasible gamma found
+  Mat P, Kx2, M;       ///< the solution at that gamma
+  std::vector<GammaTrial> log;
+};
+
+/// Smallest feasible gamma to a relative opt.gamma_tol: on return gamma is feasible (all four
+/// conditions) and a logged trial at or above gamma (1 - gamma_tol) is infeasible, unless
+/// gamma = opt.gamma_min is feasible. Preconditions: phi stable, weights valid (checked by
+/// design()). Throws kInfeasible when no gamma up to opt.gamma_max is feasible (the message
+/// gives the last failed condition).
+GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
+                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt);
+
+struct GammaProposal {
+  double gamma = 0.0;
+  bool interpolated = false;                    ///< by steps 1 or 2 (false: the midpoint)
+  GammaFailure binding = GammaFailure::kHessian;  ///< whose margin was used
+};
+
+/// The next gamma to try in the bracket (lo infeasible, hi feasible, hi - lo > gamma_tol hi)
+/// given the trials so far (see above); `bisect` forces the midpoint. Exposed for the tests.
+GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial& lo,
+                            const GammaTrial& hi, double gamma_tol, bool bisect);
+
+}  // namespace mt

@@ -1,0 +1,162 @@
+#include "minimax_track/design/gamma_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "minimax_track/linalg/cancel.hpp"
+#include "minimax_track/linalg/error.hpp"
+
+namespace mt {
+
+namespace {
+
+// A proposal stays this fraction of gamma_tol lo inside the bracket: when the estimate has
+// converged to the root, the trial lands on its other side and the bracket is then shorter
+// than gamma_tol hi (0.45 < 1/2 leaves room for hi > lo).
+constexpr double kInside = 0.45;
+
+// Where `t` measured `c` on the branch that matters: feasible, or failed exactly c (a trial
+// that failed an earlier condition has no stabilising P, so nothing later is comparable).
+bool measures(const GammaTrial& t, GammaFailure c) {
+  return (t.feasible || t.failed == c) && std::isfinite(t.margin(c));
+}
+
+// The margin the search interpolates: as measured, except the MDARE's 1 - rho, which goes to
+// zero like sqrt(gamma - gamma_min) when a closed-loop pair meets the unit circle (the
+// symplectic pencil's eigenvalues collide there); its signed square is nearly linear.
+double search_margin(const GammaTrial& t, GammaFailure c) {
+  const double m = t.margin(c);
+  return c == GammaFailure::kMdare ? m * std::abs(m) : m;
+}
+
+// Root of the secant through the two trials (of `log`) nearest to it by |margin of c|; NaN
+// without two such trials.
+double secant_root(const std::vector<GammaTrial>& log, GammaFailure c) {
+  const GammaTrial *t1 = nullptr, *t2 = nullptr;
+  for (const GammaTrial& t : log) {
+    if (!measures(t, c)) continue;
+    const double f = std::abs(search_margin(t, c));
+    if (!t1 || f < std::abs(search_margin(*t1, c))) {
+      t2 = t1;
+      t1 = &t;
+    } else if (!t2 || f < std::abs(search_margin(*t2, c))) {
+      t2 = &t;
+    }
+  }
+  if (!t1 || !t2) return NAN;
+  const double f1 = search_margin(*t1, c), f2 = search_margin(*t2, c);
+  return f1 != f2 ? t1->gamma - f1 * (t1->gamma - t2->gamma) / (f1 - f2) : NAN;
+}
+
+}  // namespace
+
+GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial& lo,
+                            const GammaTrial& hi, double gamma_tol, bool bisect) {
+  GammaProposal p;
+  const double a = lo.gamma, b = hi.gamma;
+  // An estimate at an end (the root just inside it) is kept, and moved inside below.
+  auto in_bracket = [&](double x) { return x >= a && x <= b; };
+  double x = NAN;
+  if (!bisect && measures(lo, lo.failed)) {
+    // lo's failed condition binds: 1. secant, 2. regula falsi
+    p.binding = lo.failed;
+    x = secant_root(log, p.binding);
+    if (!in_bracket(x) && measures(hi, p.binding)) {
+      const double fa = search_margin(lo, p.binding), fb = search_margin(hi, p.binding);
+      if (fa < 0.0 && fb > 0.0) x = b - fb * (b - a) / (fb - fa);
+    }
+  } else if (!bisect) {
+    // lo's failure has no margin: the condition whose extrapolation from the feasible side
+    // fails first going down binds (P >= 0 is left out: it fails by a change of branch, its
+    // margin says nothing about where).
+    for (GammaFailure c : {GammaFailure::kHessian, GammaFailure::kMdare, GammaFailure::kPhi2Stable}) {
+      const double r = secant_root(log, c);
+      if (in_bracket(r) && !(r <= x)) {
+        x = r;
+        p.binding = c;
+      }
+    }
+  }
+  p.interpolated = in_bracket(x);
+  if (!p.interpolated) x = 0.5 * (a + b);
+  const double inside = kInside * gamma_tol * a;
+  p.gamma = std::min(std::max(x, a + inside), b - inside);
+  return p;
+}
+
+GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
+                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt) {
+  GammaSearchResult res;
+  // The trials are kept in res.log; lo and hi index it (-1: none yet).
+  long lo = -1, hi = -1;
+  auto trial = [&](double g) {
+    check_cancelled();
+    Mat P, K, M;
+    GammaTrial t = evaluate_gamma(phi, B, Bd, Q, Ru, Rd, g, opt, &P, &K, &M);
+    res.log.push_back(t);
+    if (t.feasible && (res.gamma == 0.0 || g < res.gamma)) {
+      res.gamma = g;
+      res.P = P;
+      res.Kx2 = K;
+      res.M = M;
+    }
+    return t.feasible;
+  };
+  auto last = [&] { return long(res.log.size()) - 1; };
+  // Start from the Hessian's bound at gamma = inf: P grows as gamma falls, so
+  // gamma^2 Rd > Bd' P_lqr Bd is necessary. That gives a good first bracket.
+  double g0 = 1.0;
+  try {
+    DareOptions dopt = opt.dare;
+    Mat Pl = solve_dare_sda(phi, B * Ru.llt().solve(B.transpose()), Q, dopt).X;
+    double lam = hessian_gamma_sq(Pl, Bd, Rd);
+    if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
+  } catch (const Error&) {
+  }
+  g0 = std::min(std::max(g0, opt.gamma_min), opt.gamma_max);
+  double g = g0 * 1.01;
+  while (!trial(g)) {
+    lo = last();
+    if (g >= opt.gamma_max) {
+      const GammaTrial& t = res.log.back();
+      throw Error(ErrorCode::kInfeasible,
+                  "no feasible gamma up to gamma_max = " + fmt(opt.gamma_max) +
+                      ": the last trial failed '" + to_string(t.failed) + "' (" + t.detail + ")");
+    }
+    g = std::min(g * 4.0, opt.gamma_max);
+  }
+  hi = last();
+  if (lo < 0) {
+    while (g > opt.gamma_min) {
+      g = std::max(g / 4.0, opt.gamma_min);
+      if (!trial(g)) break;
+      hi = last();
+    }
+    if (res.log.back().feasible) return res;  // feasible down to gamma_min
+    lo = last();
+  }
+  // Shrink [lo, hi]. The safeguard: an interpolating step is trusted while either the bracket
+  // halves every two steps or the binding margin halves every step (superlinear convergence
+  // from one side, which the next proposal's inside-the-bracket rule then closes).
+  std::vector<double> widths{res.log[hi].gamma - res.log[lo].gamma};
+  double best = INFINITY;
+  bool bisect = false;
+  for (int k = 0; k < 200; ++k) {
+    const GammaTrial &a = res.log[lo], &b = res.log[hi];
+    if (!(b.gamma - a.gamma > opt.gamma_tol * b.gamma)) break;
+    const GammaProposal p = propose_gamma(res.log, a, b, opt.gamma_tol, bisect);
+    if (trial(p.gamma)) hi = last();
+    else lo = last();
+    const GammaTrial& t = res.log.back();
+    const double f = measures(t, p.binding) ? std::abs(search_margin(t, p.binding)) : INFINITY;
+    widths.push_back(res.log[hi].gamma - res.log[lo].gamma);
+    const size_t w = widths.size();
+    const bool halved = w >= 3 && widths[w - 1] <= 0.5 * widths[w - 3];
+    bisect = p.interpolated && w >= 3 && !halved && !(f <= 0.5 * best);
+    best = std::min(best, f);
+  }
+  return res;
+}
+
+}  // namespace mt

@@ -1,0 +1,113 @@
+// The gamma search (gamma_search.hpp): its proposals (secant, regula falsi, bisection, kept
+// inside the bracket) on made-up trials, and its contract on a real plant: the gamma is
+// feasible, a logged infeasible trial lies within gamma_tol below it, and it needs no more
+// trials than bisection from the same bracket.
+#include <cmath>
+
+#include "check.hpp"
+#include "plants.hpp"
+#include "minimax_track/design/design.hpp"
+#include "minimax_track/design/gamma_search.hpp"
+
+using mt::GammaFailure;
+using mt::GammaTrial;
+
+namespace {
+
+// A trial with the Hessian margin f (feasible when f > 0, else failed "hessian").
+GammaTrial hessian_trial(double gamma, double f) {
+  GammaTrial t;
+  t.gamma = gamma;
+  t.feasible = f > 0.0;
+  t.failed = t.feasible ? GammaFailure::kNone : GammaFailure::kHessian;
+  t.margins = {{0.1, 0.1, f, 0.1}};
+  return t;
+}
+
+// Plain bisection on [lo, hi] to hi - lo <= tol hi: its number of trials.
+int bisection_trials(double lo, double hi, double root, double tol) {
+  int k = 0;
+  while (hi - lo > tol * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (mid >= root ? hi : lo) = mid;
+    ++k;
+  }
+  return k;
+}
+
+}  // namespace
+
+int main() {
+  const double tol = 1e-6;
+  {
+    // A linear margin f = gamma - 3: the secant lands on the root exactly.
+    const GammaTrial lo = hessian_trial(2.0, -1.0), hi = hessian_trial(5.0, 2.0);
+    const mt::GammaProposal p = mt::propose_gamma({lo, hi}, lo, hi, tol, false);
+    CHECK(p.interpolated && p.binding == GammaFailure::kHessian);
+    CHECK(std::abs(p.gamma - 3.0) <= 1e-15 * 3.0);
+    // Forced bisection: the midpoint.
+    const mt::GammaProposal b = mt::propose_gamma({lo, hi}, lo, hi, tol, true);
+    CHECK(!b.interpolated && b.gamma == 3.5);
+  }
+  {
+    // An estimate at hi is kept 0.45 tol lo inside, so the next trial straddles the root.
+    const GammaTrial lo = hessian_trial(2.0, -1.0), hi = hessian_trial(3.0, 0.0 + 1e-300);
+    const mt::GammaProposal p = mt::propose_gamma({lo, hi}, lo, hi, tol, false);
+    CHECK(p.gamma < 3.0 && std::abs((3.0 - p.gamma) - 0.45 * tol * 2.0) <= 1e-15);
+  }
+  {
+    // A trial that failed an earlier condition (no stabilising P) carries no comparable
+    // Hessian margin: it is ignored, and without two measured trials, lo's failure having no
+    // margin, the proposal is the midpoint.
+    GammaTrial lo = hessian_trial(2.0, -1.0);
+    lo.failed = GammaFailure::kMdare;
+    lo.margins = {{NAN, NAN, -5.0, NAN}};
+    const GammaTrial hi = hessian_trial(5.0, 2.0);
+    const mt::GammaProposal p = mt::propose_gamma({lo, hi}, lo, hi, tol, false);
+    CHECK(!p.interpolated && p.gamma == 3.5);
+    // With a second feasible trial the Hessian margin is extrapolated by the secant.
+    const GammaTrial hi2 = hessian_trial(4.0, 1.0);
+    const mt::GammaProposal q = mt::propose_gamma({lo, hi, hi2}, lo, hi2, tol, false);
+    CHECK(q.interpolated && std::abs(q.gamma - 3.0) <= 1e-15 * 3.0);
+  }
+  {
+    // lo failed phi2_stable: that condition's margin binds (regula falsi on it when the
+    // secant leaves the bracket).
+    GammaTrial lo = hessian_trial(2.0, 1.0), hi = hessian_trial(4.0, 1.0);
+    lo.feasible = false;
+    lo.failed = GammaFailure::kPhi2Stable;
+    lo.margins[3] = -0.5;
+    hi.margins[3] = 0.5;
+    const mt::GammaProposal p = mt::propose_gamma({lo, hi}, lo, hi, tol, false);
+    CHECK(p.binding == GammaFailure::kPhi2Stable && std::abs(p.gamma - 3.0) <= 1e-15 * 3.0);
+  }
+
+  // The contract on a real plant.
+  const mt::Plant pl = mt_test::double_integrator();
+  const mt::Weights w = mt_test::double_integrator_weights();
+  mt::DesignOptions opt;
+  const mt::Design D = mt::design(pl, w, opt);
+  const mt::GammaSearchResult gs = mt::search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
+  const GammaTrial at = mt::evaluate_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, gs.gamma, opt);
+  CHECK(at.feasible);
+  double below = 0.0, first_hi = 0.0, bracket_lo = 0.0;
+  int bracketing = 0;
+  for (const GammaTrial& t : gs.log) {
+    CHECK(t.feasible || t.failed != GammaFailure::kNone);
+    if (!t.feasible && t.gamma < gs.gamma) below = std::max(below, t.gamma);
+    if (first_hi == 0.0) {
+      ++bracketing;
+      if (t.feasible) first_hi = t.gamma;
+      else bracket_lo = t.gamma;
+    }
+  }
+  CHECK(gs.gamma - below <= opt.gamma_tol * gs.gamma);
+  // Bisection from the same bracket (the first feasible trial above the last infeasible one).
+  if (bracket_lo > 0.0) {
+    const int bis = bracketing + bisection_trials(bracket_lo, first_hi, gs.gamma, opt.gamma_tol);
+    std::printf("gamma search: %zu trials (bisection from the same bracket: %d)\n",
+                gs.log.size(), bis);
+    CHECK(long(gs.log.size()) < bis);
+  }
+  return mt_test::report();
+}
