@@ -171,7 +171,9 @@ def test_finite_horizon_converges_to_mdare(case):
         fh = D.finite_horizon(np.zeros((N + 1, plant.r)))
         gaps.append(rel(fh.P[0], D.P))
     assert gaps[-1] < 1e-8
-    assert all(b <= a + 1e-14 for a, b in zip(gaps, gaps[1:]))
+    # Decreasing until both gaps reach the rounding of D.P itself (~1e-13 relative; which of
+    # two gaps at that floor is smaller is noise: case 2 gives 5.7e-14 then 6.9e-14).
+    assert all(b <= a + 1e-13 for a, b in zip(gaps, gaps[1:]))
     fh = D.finite_horizon(np.zeros((321, plant.r)))
     assert rel(fh.Kx2[0], D.Kx2) < 1e-8
     assert np.abs(fh.feedforward).max() == 0.0
@@ -314,9 +316,13 @@ def test_feedforward_amplification_is_not_fooled():
         slow = mt.design(*_double_integrator(slow_mode=True), gamma_margin=1.05)
     assert fast.report["feedforward_amplification"]["value"] < 10
     assert slow.report["feedforward_amplification"]["value"] < 20
-    # The slow mode changes nothing that is tracked: the same law on the first two states.
+    # The slow mode changes nothing that is tracked: the same smallest gamma (each search
+    # finds it to gamma_tol = 1e-6, by its own trials), and the same law on the first two
+    # states at the same gamma (KS2 moves ~3x as much as gamma there, so it is compared at one).
     base = mt.design(plant, weights, gamma_margin=1.05)
-    np.testing.assert_allclose(slow.KS2, base.KS2, rtol=1e-6)
+    assert abs(slow.smallest_gamma - base.smallest_gamma) <= 2e-6 * base.smallest_gamma
+    same = mt.design(plant, weights, gamma=slow.gamma)
+    np.testing.assert_allclose(slow.KS2, same.KS2, rtol=1e-6)
 
 
 @pytest.mark.parametrize("bad, match", [(0.9, "gamma_margin must be finite and >= 1"),

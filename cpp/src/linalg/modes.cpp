@@ -8,6 +8,29 @@
 
 namespace mt {
 
+namespace {
+
+// |entries| of a basis of the null space W (n x d, orthonormal columns) that does not depend
+// on the SVD's arbitrary choice within it: the reduced column echelon form on the d states
+// that column-pivoted QR picks (each vector 1 on its own state, 0 on the others', so that an
+// unreachable pair along u and v is named "u" and "v"), unit vectors in the states' order.
+std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
+  const long d = W.cols();
+  if (d == 1) return {W.col(0).cwiseAbs()};
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(W.transpose());
+  std::vector<long> piv(d);
+  for (long j = 0; j < d; ++j) piv[j] = qr.colsPermutation().indices()(j);
+  std::sort(piv.begin(), piv.end());
+  Eigen::MatrixXcd Wp(d, d);
+  for (long j = 0; j < d; ++j) Wp.row(j) = W.row(piv[j]);
+  const Eigen::MatrixXcd E = W * Wp.partialPivLu().inverse();
+  std::vector<Vec> out;
+  for (long j = 0; j < d; ++j) out.push_back(E.col(j).cwiseAbs() / std::max(E.col(j).norm(), 1e-300));
+  return out;
+}
+
+}  // namespace
+
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus, double rtol) {
   using CMat = Eigen::MatrixXcd;
   using Cplx = std::complex<double>;
@@ -55,10 +78,13 @@ std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modul
     M << (mu * CMat::Identity(k, k) - T22).adjoint(), B2.adjoint();
     Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
     const auto& s = svd.singularValues();
-    for (long j = 0; j < k; ++j) {
-      double sj = j < s.size() ? s(j) : 0.0;
-      if (sj <= tol) modes.push_back({mu, (U2 * svd.matrixV().col(j)).cwiseAbs()});
-    }
+    std::vector<long> null;
+    for (long j = 0; j < k; ++j)
+      if ((j < s.size() ? s(j) : 0.0) <= tol) null.push_back(j);
+    if (null.empty()) continue;
+    CMat W(n, long(null.size()));
+    for (size_t j = 0; j < null.size(); ++j) W.col(long(j)) = U2 * svd.matrixV().col(null[j]);
+    for (const Vec& d : canonical_directions(W)) modes.push_back({mu, d});
   }
   return modes;
 }
