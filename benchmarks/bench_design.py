@@ -30,7 +30,8 @@ import _timing
 TARGET = 25.0        # peer / mt for the whole design, quadrotor
 TARGET_SIZED = 10.0  # the same at n = 30 and n = 60
 SIZES = (4, 14, 30, 60, 100)
-AGREE = 1e-6   # relative agreement required of gamma and the gains
+AGREE = 1e-6   # relative agreement required of the gains (at the same gamma)
+GAMMA_TOL = 1e-6  # both searches' relative tolerance (mt.design's default gamma_tol)
 
 
 def random_case(np, mt, n, seed=0):
@@ -53,12 +54,19 @@ def random_case(np, mt, n, seed=0):
     return plant, w
 
 
-def agreement(np, P, D):
-    """Relative differences peer vs mt of gamma and the gains, and whether they agree."""
-    rel = {k: float(np.linalg.norm(getattr(P, k) - getattr(D, k)) / np.linalg.norm(getattr(D, k)))
+def agreement(np, peer, plant, w, P, D):
+    """Relative differences peer vs mt of gamma and the gains, and whether they agree.
+
+    Each search returns its own point within gamma_tol above the smallest gamma (mt's secant
+    steps and the peer's bisection stop at different points), and near the edge of
+    feasibility the gains move much more than gamma (quadrotor: P by 60x the relative change
+    of gamma). So the gammas must agree to 2 gamma_tol, and the gains are compared with the
+    peer's design at mt's gamma."""
+    at = peer.design_plant(plant, w, gamma=D.gamma)
+    rel = {k: float(np.linalg.norm(getattr(at, k) - getattr(D, k)) / np.linalg.norm(getattr(D, k)))
            for k in ("K1", "L", "P", "Kx", "Kr", "Kd", "KS2")}
     rel_gamma = abs(P.gamma - D.gamma) / D.gamma
-    ok = rel_gamma <= AGREE and all(rel[k] <= AGREE for k in ("Kx", "Kr", "Kd"))
+    ok = rel_gamma <= 2 * GAMMA_TOL and all(rel[k] <= AGREE for k in ("Kx", "Kr", "Kd"))
     return rel_gamma, rel, ok
 
 
@@ -74,7 +82,7 @@ def sized_cases(np, mt, peer, repeats, quick):
         plant, w = random_case(np, mt, n)
         D = mt.design(plant, w)
         P = peer.design_plant(plant, w)
-        rel_gamma, rel, ok = agreement(np, P, D)
+        rel_gamma, rel, ok = agreement(np, peer, plant, w, P, D)
         all_ok &= ok
         phi, Bd, Q = np.array(D.phi), np.array(D.Bd), np.array(D.Q)
         t = _timing.measure({
@@ -118,7 +126,7 @@ def main(argv=None):
     D = mt.design(plant, w, marginal="allow")
     P = peer.design_plant(plant, w)
 
-    rel_gamma, rel, agree = agreement(np, P, D)
+    rel_gamma, rel, agree = agreement(np, peer, plant, w, P, D)
     same_log = (len(P.gamma_log) == len(D.gamma_log) and all(
         ok == t["feasible"] and failed == t["failed"]
         for (_, ok, failed), t in zip(P.gamma_log, D.gamma_log)))
@@ -161,9 +169,10 @@ def main(argv=None):
           f"{t['peer gamma search']['median'] / tm:7.1f}")
 
     print()
-    print(f"agreement peer vs mt: gamma {rel_gamma:.1e} (peer {P.gamma:.9g}, mt {D.gamma:.9g}); "
+    print(f"agreement peer vs mt: gamma {rel_gamma:.1e} (peer {P.gamma:.9g}, mt {D.gamma:.9g}); at mt's gamma: "
           + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()))
-    print(f"gamma logs identical trial by trial (feasible, failed condition): {same_log}")
+    print(f"gamma logs identical trial by trial (feasible, failed condition): {same_log} "
+          f"(the peer bisects; mt's secant steps take other trials)")
 
     ratios, sized_agree = sized_cases(np, mt, peer, repeats, args.quick) if args.sizes else ({}, True)
     agree = agree and sized_agree
@@ -180,7 +189,8 @@ def main(argv=None):
         slowest = min(ratios, key=ratios.get)
         print(f"target {'MET    ' if ratios[slowest] >= 1.0 else 'NOT MET'} no size slower than "
               f"the peer (smallest ratio {ratios[slowest]:.1f}x at n = {slowest})")
-    print(f"check  {'OK     ' if agree else 'FAILED '} gamma, Kx, Kr, Kd agree to {AGREE:g}")
+    print(f"check  {'OK     ' if agree else 'FAILED '} gamma to {2 * GAMMA_TOL:g}, Kx, Kr, Kd (at mt's "
+          f"gamma) to {AGREE:g}")
     return 0 if agree else 1
 
 

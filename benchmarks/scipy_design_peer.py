@@ -147,8 +147,11 @@ def search_gamma(phi, B, Bd, Q, Ru, Rd, tol=1e-6, gamma_min=1e-8, gamma_max=1e8)
     return best["gamma"], best["P"], best["Kx2"], best["M"], log
 
 
-def design(A, B, G, Cr, C, H, V, Ru, Rd, Q2, Qw, Qv, gamma_tol=1e-6, filter_step_tol=1e-12):
-    """The six steps; returns a namespace with the Design's names (gamma, K1, phi, L, Kx, ...)."""
+def design(A, B, G, Cr, C, H, V, Ru, Rd, Q2, Qw, Qv, gamma_tol=1e-6, filter_step_tol=1e-12,
+           gamma=None):
+    """The six steps; returns a namespace with the Design's names (gamma, K1, phi, L, Kx, ...).
+
+    ``gamma`` given: no search, the design at that gamma (it must be feasible)."""
     n, m = B.shape
     nd = G.shape[1]
     r = Cr.shape[0]
@@ -176,7 +179,13 @@ def design(A, B, G, Cr, C, H, V, Ru, Rd, Q2, Qw, Qv, gamma_tol=1e-6, filter_step
     Bd = np.hstack([G, -B @ Bplus @ G])
     Q = Cr.T @ Q2 @ Cr
     Hr = Cr.T @ np.linalg.inv(Cr @ Cr.T)
-    gamma, P, Kx2, M, log = search_gamma(phi, B, Bd, Q, Ru, Rd, gamma_tol)
+    if gamma is None:
+        gamma, P, Kx2, M, log = search_gamma(phi, B, Bd, Q, Ru, Rd, gamma_tol)
+    else:
+        ok, failed, P, Kx2, M = evaluate_gamma(phi, B, Bd, Q, Ru, Rd, gamma)
+        if not ok:
+            raise ValueError(f"gamma = {gamma} is not feasible ({failed})")
+        log = [(gamma, ok, failed)]
     M2 = np.linalg.inv(In + P @ M)
     T = phi.T @ M2
     Z = np.block([[In, -T], [T, In - 2.0 * T]])
