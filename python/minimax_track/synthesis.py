@@ -304,7 +304,8 @@ def design(plant, weights, *, Q1=None, R1=None, poles=None, K1=None, estimator="
     gamma : float, optional
         Use this gamma (must be feasible) instead of searching.
     gamma_tol : float
-        Relative tolerance of the bisection (default 1e-6).
+        Relative tolerance of the gamma search (default 1e-6): the returned gamma is verified
+        feasible and an infeasible trial lies within ``gamma_tol * gamma`` below it.
     gamma_max : float
         Largest gamma tried before declaring the problem infeasible.
     gamma_margin : float

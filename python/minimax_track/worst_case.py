@@ -158,11 +158,13 @@ def loop_norms(design, inputs=("d", "w", "v"), *, per_output=False, rtol=1e-8):
     >>> weights = mt.Weights(Ru=[[1]], Rd=np.eye(2), Q2=[[10]], Qw=[[1e-2]], Qv=1e-3 * np.eye(2))
     >>> design = mt.design(plant, weights, gamma_margin=1.05)
     >>> norms = mt.loop_norms(design)  # the real loop: plant, filter and law (17)
+    >>> row = norms[("d", "e")]  # 4 digits: gamma is found to gamma_tol = 1e-6 only
+    >>> row["status"], round(row["norm"], 4), round(row["peak_frequency"], 3)
+    ('finite', 0.0813, 0.262)
     >>> print(norms)  # doctest: +ELLIPSIS
     H-infinity norms of the closed loop (plant + filter + law (17)) to e; ...
     input  output          norm  peak rad/sample
-    d      e          0.0813105         0.261752
-    ...
+    d      e          0.08131...
     """
     plant = _plant_of(design)
     if isinstance(inputs, str) or not inputs or any(g not in LOOP_INPUTS for g in inputs):
