@@ -7,7 +7,9 @@ import pytest
 
 import minimax_track as mt
 from minimax_track.loop_statespace import closed_loop_matrices, controller_statespace
-from minimax_track.statespace_io import plant_from_statespace, plant_to_statespace
+from minimax_track.statespace_io import plant_to_statespace
+
+plant_from_statespace = mt.Plant.from_statespace
 from support.designs import real_design, stand_in
 from support.plants import small_plant
 

@@ -5,6 +5,7 @@ import numpy as np
 from . import _core
 from ._convert import as_float, as_matrix
 from .errors import InputError
+from .statespace_io import plant_arguments, plant_to_statespace
 
 
 #: Signal groups of the plant: size attribute and default name prefix. The state's prefix
@@ -181,7 +182,7 @@ class Plant:
         """The plant of (1) from a discrete (or, with ``dt=``, continuous: zero-order hold)
         system ``x' = A x + B u, y = C x`` such as a ``control.StateSpace``; ``G`` is
         required, ``Cr`` defaults to ``C``, ``H`` to zero, ``V`` to the identity. See
-        :func:`minimax_track.statespace_io.plant_from_statespace`.
+        :func:`minimax_track.statespace_io.plant_arguments`.
 
         Examples
         --------
@@ -193,15 +194,13 @@ class Plant:
         >>> mt.Plant.from_statespace(sys, G=sys.B, Cr=[[1, 0]])
         Plant(n=2, m=1, nd=1, r=1, p=2, nv=2, dt=0.1)
         """
-        from .statespace_io import plant_from_statespace
-        return plant_from_statespace(sys, G=G, Cr=Cr, H=H, V=V, dt=dt, state_names=state_names)
+        return cls(**plant_arguments(sys, G=G, Cr=Cr, H=H, V=V, dt=dt, state_names=state_names))
 
     def to_statespace(self, inputs=("u",), outputs=("y",)):
         """This plant as a discrete ``control.StateSpace`` from the input groups ``inputs``
         (of ``"u", "d", "w", "v"``) to the output groups ``outputs`` (``"y"``, ``"yr"``),
         with labelled signals. Needs python-control. See
         :func:`minimax_track.statespace_io.plant_to_statespace`."""
-        from .statespace_io import plant_to_statespace
         return plant_to_statespace(self, inputs=inputs, outputs=outputs)
 
     def __repr__(self):

@@ -77,8 +77,10 @@ def _zoh(A, B, dt):
     return E[:n, :n], E[:n, n:]
 
 
-def plant_from_statespace(sys, G=None, Cr=None, H=None, V=None, dt=None, state_names=None):
-    """The plant of equation (1) from a state-space system ``x+ = A x + B u``, ``y = C x``.
+def plant_arguments(sys, G=None, Cr=None, H=None, V=None, dt=None, state_names=None):
+    """The arguments of the plant of equation (1) from a state-space system
+    ``x+ = A x + B u``, ``y = C x``: what :meth:`minimax_track.Plant.from_statespace` builds
+    the plant from (this module does not import the Plant, which imports it).
 
     ``A``, ``B`` (the control input) and ``C`` (the measurement) come from ``sys``; the
     disturbance model, which no system can carry, from the arguments.
@@ -107,17 +109,17 @@ def plant_from_statespace(sys, G=None, Cr=None, H=None, V=None, dt=None, state_n
 
     Returns
     -------
-    Plant
+    dict
+        ``A, B, G, Cr, C, H, V, dt, state_names``: the keywords of
+        :class:`~minimax_track.Plant`, which checks them.
 
     Raises
     ------
     InputError
         When ``sys`` is not a state-space system, ``D`` is not zero, ``G`` is missing, a
-        continuous system comes without ``dt``, ``dt`` contradicts the system's, or the
-        plant fails :class:`~minimax_track.Plant`'s checks.
+        continuous system comes without ``dt``, or ``dt`` contradicts the system's.
     """
     from .norms import _resolve_dt
-    from .plant import Plant
 
     A, B, C, D, sys_dt = system_matrices(sys)
     if D.size and np.any(D != 0):
@@ -145,7 +147,7 @@ def plant_from_statespace(sys, G=None, Cr=None, H=None, V=None, dt=None, state_n
     V = np.eye(p) if V is None else V
     if state_names is None:
         state_names = _labels(sys, "state_labels")
-    return Plant(A, B, G, Cr, C, H, V, dt=dt, state_names=state_names)
+    return dict(A=A, B=B, G=G, Cr=Cr, C=C, H=H, V=V, dt=dt, state_names=state_names)
 
 
 def _names(prefix, k):
@@ -156,8 +158,8 @@ def plant_to_statespace(plant, inputs=("u",), outputs=("y",)):
     """The plant (1) as a discrete-time ``control.StateSpace`` with named signals.
 
     By default the system from the control input to the measurement, ``x+ = A x + B u``,
-    ``y = C x`` (what ``dlqr(sys, Q, R)`` and :func:`plant_from_statespace` read); the
-    disturbance and noise inputs and the tracking output on request::
+    ``y = C x`` (what ``dlqr(sys, Q, R)`` and :meth:`~minimax_track.Plant.from_statespace`
+    read); the disturbance and noise inputs and the tracking output on request::
 
         x+ = A x + B u + G (d + w)
         y  = C x       + H (d + w) + V v
