@@ -125,23 +125,47 @@ if(MT_BUILD_PYTHON)
   file(GLOB MT_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
   pybind11_add_module(_core ${MT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE minimax_track_core)
+  # One unity source for all the bindings: each file alone parsed pybind11 and Eigen and
+  # instantiated their casters again (measured: 186 s of compile CPU file by file, 41 s as
+  # one source). Each file names its registration after itself (registry.hpp).
+  set_target_properties(_core PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   install(TARGETS _core LIBRARY DESTINATION minimax_track)
 endif()
 
 if(MT_BUILD_TESTS)
   enable_testing()
   # cpp/tests mirrors cpp/src: cpp/tests/<concept>/test_x.cpp becomes the test <concept>_test_x.
+  # The files compile into one runner (cpp/tests/runner.cpp, check.hpp's MT_TEST_MAIN) in two
+  # unity batches, one per core: each file alone instantiated the same Eigen code again
+  # (measured: 210 s of compile CPU for the files one by one, 97 s for them as one source).
+  # ctest runs `runner <test>`, a process per test as before.
   file(GLOB_RECURSE MT_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/test_*.cpp)
+  # Tests that interpose malloc (to count heap allocations) need a program of their own.
+  set(MT_CPP_TESTS_OWN_PROGRAM sim/test_controller.cpp models/test_quadrotor.cpp)
+  set(shared_tests "")
   foreach(src ${MT_CPP_TESTS})
     get_filename_component(stem ${src} NAME_WE)
     get_filename_component(dir ${src} DIRECTORY)
     get_filename_component(concept ${dir} NAME)
     set(name ${concept}_${stem})
-    add_executable(${name} ${src})
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
-    target_link_libraries(${name} PRIVATE minimax_track_core)
-    add_test(NAME ${name} COMMAND ${name})
+    if("${concept}/${stem}.cpp" IN_LIST MT_CPP_TESTS_OWN_PROGRAM)
+      set(runner ${name})
+      add_executable(${runner} ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/runner.cpp ${src})
+      target_include_directories(${runner} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
+      target_link_libraries(${runner} PRIVATE minimax_track_core)
+    else()
+      set(runner mt_cpp_tests)
+      list(APPEND shared_tests ${src})
+    endif()
+    add_test(NAME ${name} COMMAND ${runner} ${name})
   endforeach()
+  list(LENGTH shared_tests n_shared)
+  math(EXPR batch "(${n_shared} + 1) / 2")
+  add_executable(mt_cpp_tests ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/runner.cpp ${shared_tests})
+  target_include_directories(mt_cpp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
+  target_link_libraries(mt_cpp_tests PRIVATE minimax_track_core)
+  set_target_properties(mt_cpp_tests PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD}
+                        UNITY_BUILD_BATCH_SIZE ${batch})
   # The C++ examples build and run with the tests, so that they stay true.
   file(GLOB MT_CPP_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/cpp/*.cpp)
   foreach(src ${MT_CPP_EXAMPLES})

@@ -11,7 +11,7 @@ namespace py = pybind11;
 using mt::Mat;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_analysis([](py::module_& m) {
   py::class_<mt::HinfOptions>(m, "HinfOptions")
       .def(py::init<>())
       .def_readwrite("rtol", &mt::HinfOptions::rtol)

@@ -10,7 +10,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_bounds([](py::module_& m) {
   py::class_<mt::DecayBound>(m, "DecayBound")
       .def_readonly("K", &mt::DecayBound::K)
       .def_readonly("R", &mt::DecayBound::R)

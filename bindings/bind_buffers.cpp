@@ -7,7 +7,7 @@
 
 namespace py = pybind11;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_buffers([](py::module_& m) {
   m.def("buffer_pool_bytes", [] { return mt::BufferPool::instance().cached_bytes(); });
   m.def("buffer_pool_lent_bytes", [] { return mt::BufferPool::instance().lent_bytes(); });
   m.def("buffer_pool_capacity", [] { return mt::BufferPool::instance().capacity(); });

@@ -8,7 +8,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_certificate([](py::module_& m) {
   py::class_<mt::GameChannel>(m, "GameChannel")
       .def_readonly("A", &mt::GameChannel::A)
       .def_readonly("B", &mt::GameChannel::B)

@@ -10,7 +10,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_design([](py::module_& m) {
   py::enum_<mt::FeedbackMethod>(m, "FeedbackMethod")
       .value("lqr", mt::FeedbackMethod::kLqr)
       .value("poles", mt::FeedbackMethod::kPoles)

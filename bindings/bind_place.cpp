@@ -9,7 +9,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_place([](py::module_& m) {
   py::class_<mt::PlaceOptions>(m, "PlaceOptions")
       .def(py::init<>())
       .def_readwrite("max_sweeps", &mt::PlaceOptions::max_sweeps)

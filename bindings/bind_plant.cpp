@@ -7,7 +7,7 @@
 
 namespace py = pybind11;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_plant([](py::module_& m) {
   py::class_<mt::Plant>(m, "Plant")
       .def(py::init<>())
       .def_readwrite("A", &mt::Plant::A)

@@ -7,7 +7,7 @@
 
 namespace py = pybind11;
 
-static mt_bind::Register reg(
+static mt_bind::Register register_plant_model(
     [](py::module_& m) {
       py::class_<mt::PlantModel, std::shared_ptr<mt::PlantModel>>(m, "PlantModel")
           .def_property_readonly("n", &mt::PlantModel::n)

@@ -7,7 +7,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_preview([](py::module_& m) {
   py::class_<mt::PreviewGains>(m, "PreviewGains")
       .def_readonly("Np", &mt::PreviewGains::Np)
       .def_readonly("Kp", &mt::PreviewGains::Kp)

@@ -15,7 +15,7 @@
 
 namespace py = pybind11;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_quadrotor([](py::module_& m) {
   py::class_<mt::QuadrotorParams>(m, "QuadrotorParams")
       .def(py::init<>())
       .def_readwrite("mass", &mt::QuadrotorParams::mass)

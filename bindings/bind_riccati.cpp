@@ -11,7 +11,7 @@ namespace py = pybind11;
 using mt::Mat;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_riccati([](py::module_& m) {
   py::enum_<mt::DareMethod>(m, "DareMethod")
       .value("auto", mt::DareMethod::kAuto)
       .value("doubling", mt::DareMethod::kDoubling)

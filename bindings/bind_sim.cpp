@@ -65,7 +65,7 @@ mt::Window window(std::pair<long, long> w) { return mt::Window{w.first, w.second
 
 }  // namespace
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_sim([](py::module_& m) {
   py::class_<mt::ControllerGains>(m, "ControllerGains")
       .def(py::init<>())
       .def_readwrite("n", &mt::ControllerGains::n)

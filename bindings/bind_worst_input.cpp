@@ -8,7 +8,7 @@
 namespace py = pybind11;
 using release = py::call_guard<py::gil_scoped_release>;
 
-static mt_bind::Register reg([](py::module_& m) {
+static mt_bind::Register register_worst_input([](py::module_& m) {
   m.def("lti_response", &mt::lti_response, py::arg("A"), py::arg("B"), py::arg("C"),
         py::arg("D"), py::arg("u"), release());
   m.def("lti_adjoint_response", &mt::lti_adjoint_response, py::arg("A"), py::arg("B"),

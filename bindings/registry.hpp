@@ -3,7 +3,9 @@
 // is unspecified (and changes with unity batches), so a binder carries an order and its
 // file: binders run by order, then by file name, the same on every build. Base classes
 // (order 0) are bound before the classes derived from them (default 100), and the types a
-// function takes before the function (so that its signature names them).
+// function takes before the function (so that its signature names them). The bindings
+// compile as one unity source (CMakeLists.txt), so each file names its Register object after
+// itself (register_<file>) and its file-local helpers uniquely.
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -21,3 +21,20 @@ def plant():
 @pytest.fixture
 def weights(plant):
     return default_weights(plant)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """When the C++ unit tests are selected: start their build now, in the background, and
+    run them last (tests/support/cpp_build.py), so that it compiles while the rest runs."""
+    from support import cpp_build
+
+    cpp = [item for item in items if item.path.name == "test_cpp_core.py"]
+    if not cpp or not cpp_build.available():
+        return
+    items[:] = [item for item in items if item not in cpp] + cpp
+    if len(items) > len(cpp):  # with other tests to run meanwhile
+        reporter = config.pluginmanager.get_plugin("terminalreporter")
+        if reporter is not None:
+            reporter.write_line(f"[C++ tests] building {cpp_build.BUILD} in the background; "
+                                "they run last")
+        cpp_build.start()

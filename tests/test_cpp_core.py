@@ -1,25 +1,20 @@
 """Builds the C++ core on its own (no Python in it) with its unit tests and runs them (ctest).
 
-The build folder is fixed, ``build/ctest`` in the repository (git-ignored): a second run
-rebuilds only what changed, nothing when nothing did. Through ccache (CMakeLists.txt) a first
-run also reuses the core's objects compiled by ``pip install .``. While CMake builds, its
-progress goes to the terminal (pytest would otherwise show nothing for minutes).
+The build (tests/support/cpp_build.py) runs in ``build/ctest``, a fixed folder: a second run
+rebuilds only what changed, nothing when nothing did. conftest.py starts it in the background
+when the session begins and runs this test last, so that the compiler works while the Python
+tests run; here the test waits for it, showing its progress (pytest would otherwise show
+nothing for minutes), then runs ctest.
 """
 
-import os
-import shlex
-import shutil
 import subprocess
 import sys
-import sysconfig
 import time
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-BUILD = ROOT / "build" / "ctest"
-JOBS = str(max(1, min(2, os.cpu_count() or 1)))  # the machines have 2 cores, shared
+from support import cpp_build
+
 PROGRESS_SECONDS = 5.0  # at most one progress line per 5 s: enough to see it move
 
 
@@ -41,43 +36,23 @@ def _run(cmd, say, **kw):
     return proc.returncode, "".join(lines)
 
 
-def _configure(gen):
-    cmd = ["cmake", "-S", str(ROOT), "-B", str(BUILD), *gen, "-DCMAKE_BUILD_TYPE=Release",
-           "-DMT_BUILD_PYTHON=OFF", "-DMT_BUILD_TESTS=ON", f"-DPython_EXECUTABLE={sys.executable}"]
-    env = dict(os.environ)
-    cxx = sysconfig.get_config_var("CXX")
-    if "CXX" not in env and cxx:
-        # the compiler of the wheel: scikit-build-core takes Python's; under another name
-        # (c++ for g++) ccache would not reuse the wheel's objects
-        env["CXX"] = shlex.split(cxx)[0]
-    return subprocess.run(cmd, capture_output=True, text=True, env=env)
-
-
-@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
+@pytest.mark.skipif(not cpp_build.available(), reason="no source tree or no cmake")
 def test_cpp_unit_tests(capfd):
-    if not (ROOT / "CMakeLists.txt").exists():
-        pytest.skip("source tree not available")
-
     def say(line):
         with capfd.disabled():  # past pytest's capture, to the terminal
             sys.stderr.write(f"\n[C++ tests] {line}")
             sys.stderr.flush()
 
-    t0 = time.monotonic()
-    gen = ["-G", "Ninja"] if shutil.which("ninja") else []
-    say(f"configuring {BUILD}")
-    cfg = _configure(gen)
-    if cfg.returncode != 0 and (BUILD / "CMakeCache.txt").exists():
-        # e.g. a cache from another generator or a removed environment: start afresh
-        shutil.rmtree(BUILD)
-        cfg = _configure(gen)
-    assert cfg.returncode == 0, cfg.stdout + cfg.stderr
-    say(f"building the core and the C++ unit tests (-j{JOBS}; minutes the first time)")
-    rc, out = _run(["cmake", "--build", str(BUILD), "-j", JOBS], say)
+    build = cpp_build.start()  # conftest.py started it already, unless run alone
+    waited = time.monotonic()
+    say(f"waiting for the build in {cpp_build.BUILD} (started "
+        f"{waited - build.started:.0f} s ago, while the Python tests ran)")
+    rc, out = build.wait(say, PROGRESS_SECONDS)
     assert rc == 0, out[-8000:]
-    say(f"running ctest ({time.monotonic() - t0:.0f} s so far)")
-    rc, out = _run(["ctest", "--output-on-failure", "-j", JOBS], say, cwd=BUILD)
-    say(f"done in {time.monotonic() - t0:.0f} s\n")
+    say(f"running ctest (waited {time.monotonic() - waited:.0f} s for the build)")
+    rc, out = _run(["ctest", "--output-on-failure", "-j", cpp_build.JOBS], say,
+                   cwd=cpp_build.BUILD)
+    say(f"done, {time.monotonic() - build.started:.0f} s after the build started\n")
     assert rc == 0, out[-8000:]
     assert "tests passed" in out
     assert "example_design_and_simulate" in out  # the C++ example ran too

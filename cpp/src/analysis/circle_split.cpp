@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/modes.hpp"
+#include "minimax_track/linalg/schur_reorder.hpp"
 
 namespace mt {
 
@@ -21,20 +23,6 @@ constexpr double kInvariance = 1e-8;
 // decouple (an outer and a stable mode nearly coalescing).
 constexpr double kMaxCondition = 1e12;
 
-// Swaps the diagonal entries k, k+1 of the Schur form T (and updates U): the rotation whose
-// first column is the eigenvector [t12; t22 - t11] of t22 in the 2 x 2 block.
-void swap_adjacent(CMat& T, CMat& U, long k) {
-  const cd v1 = T(k, k + 1), v2 = T(k + 1, k + 1) - T(k, k);
-  const double nv = std::hypot(std::abs(v1), std::abs(v2));
-  if (nv == 0.0) return;
-  Eigen::Matrix2cd Q;
-  Q << v1 / nv, -std::conj(v2) / nv, v2 / nv, std::conj(v1) / nv;
-  T.middleRows(k, 2) = (Q.adjoint() * T.middleRows(k, 2)).eval();
-  T.middleCols(k, 2) = (T.middleCols(k, 2) * Q).eval();
-  U.middleCols(k, 2) = (U.middleCols(k, 2) * Q).eval();
-  T(k + 1, k) = 0.0;
-}
-
 // A real orthonormal basis of the invariant subspace of the eigenvalues with
 // (|lambda| >= bound) == outer: the leading Schur vectors after moving them first, made
 // real (the set is closed under conjugation, so span[Re U1, Im U1] has their number as
@@ -42,12 +30,9 @@ void swap_adjacent(CMat& T, CMat& U, long k) {
 Mat invariant_subspace(const Mat& A, const Eigen::ComplexSchur<CMat>& schur, double bound, bool outer) {
   CMat T = schur.matrixT(), U = schur.matrixU();
   const long n = A.rows();
-  long k = 0;
-  for (long i = 0; i < n; ++i) {
-    if ((std::abs(T(i, i)) >= bound) != outer) continue;
-    for (long j = i; j > k; --j) swap_adjacent(T, U, j - 1);
-    ++k;
-  }
+  std::vector<bool> selected(n);
+  for (long i = 0; i < n; ++i) selected[i] = (std::abs(T(i, i)) >= bound) == outer;
+  const long k = schur_move_to_front(T, U, selected);
   if (k == 0) return Mat(n, 0);
   Mat M(n, 2 * k);
   M << U.leftCols(k).real(), U.leftCols(k).imag();

@@ -36,4 +36,14 @@ long schur_move_to_end(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, std::vector<boo
   return n - end;
 }
 
+long schur_move_to_front(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, const std::vector<bool>& selected) {
+  long top = 0;  // [0, top) holds the selected entries moved so far
+  for (long i = 0; i < T.rows(); ++i) {
+    if (!selected[i]) continue;
+    for (long j = i; j > top; --j) schur_swap_adjacent(T, U, j - 1);
+    ++top;
+  }
+  return top;
+}
+
 }  // namespace mt

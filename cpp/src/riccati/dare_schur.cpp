@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/schur_reorder.hpp"
 
 namespace mt {
 
@@ -11,25 +13,6 @@ namespace {
 
 using Cplx = std::complex<double>;
 using CMat = Eigen::MatrixXcd;
-
-// Swaps the adjacent diagonal entries k, k+1 of the upper triangular T (T <- G^H T G,
-// U <- U G): G's first column is the eigenvector of the 2 x 2 block for T(k+1, k+1).
-void swap_adjacent(CMat& T, CMat& U, long k) {
-  const long n = T.rows();
-  const Cplx t11 = T(k, k), t22 = T(k + 1, k + 1);
-  Eigen::Vector2cd v(T(k, k + 1), t22 - t11);
-  const double nv = v.norm();
-  if (nv == 0.0) return;  // equal eigenvalues, nothing to order
-  v /= nv;
-  Eigen::Matrix2cd G;
-  G << v(0), -std::conj(v(1)), v(1), std::conj(v(0));
-  T.block(k, k, 2, n - k) = (G.adjoint() * T.block(k, k, 2, n - k)).eval();
-  T.block(0, k, k + 2, 2) = (T.block(0, k, k + 2, 2) * G).eval();
-  U.middleCols(k, 2) = (U.middleCols(k, 2) * G).eval();
-  T(k + 1, k) = 0.0;
-  T(k, k) = t22;
-  T(k + 1, k + 1) = t11;
-}
 
 }  // namespace
 
@@ -83,13 +66,9 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
     throw Error(ErrorCode::kBreakdown, "the Schur form of the Cayley-transformed pencil did not converge");
   CMat T = schur.matrixT(), U = schur.matrixU();
   const long N = 2 * n;
-  long top = 0;
-  for (long k = 0; k < N; ++k) {
-    if (T(k, k).real() < 0.0) {
-      for (long j = k; j > top; --j) swap_adjacent(T, U, j - 1);
-      ++top;
-    }
-  }
+  std::vector<bool> stable(N);
+  for (long k = 0; k < N; ++k) stable[k] = T(k, k).real() < 0.0;
+  const long top = schur_move_to_front(T, U, stable);
   // The pencil eigenvalues lambda = s (1 + mu) / (1 - mu), for the message and the gap.
   sol.circle_gap = std::numeric_limits<double>::infinity();
   long closest = 0;

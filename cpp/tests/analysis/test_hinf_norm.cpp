@@ -42,7 +42,7 @@ double dense_max(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   // 1 / (z - a): |G| = 1 / |e^{jw} - a|, largest at w = 0 for a > 0 and at pi for a < 0.
   for (double a : {0.5, -0.5, 0.9}) {
     auto r = mt::hinf_norm(scalar(a), scalar(1.0), scalar(1.0), scalar(0.0));

@@ -43,7 +43,7 @@ bool throws(const Mat& A, const Mat& B, const Mat& C, const Mat& D, const Mat& u
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   std::mt19937 gen(3);
   const long n = 5, m = 2, p = 3, N = 40;
   Mat A = gaussian(n, n, gen);

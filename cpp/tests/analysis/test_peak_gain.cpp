@@ -50,7 +50,7 @@ double worst_ratio(const Mat& A, const mt::DecayBound& b, int kmax) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   // Decay bounds on the powers: a Jordan block (transient growth), a non-normal random
   // matrix, a normal one (K = 1), at the default and at given R_sigma.
   {

@@ -42,7 +42,7 @@ mt::ErrorCode code_of(const Mat& A, const Mat& B, const Mat& C, const Mat& D, co
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   std::mt19937 gen(5);
   const long n = 6, m = 2, p = 3;
   Mat A = gaussian(n, n, gen);

@@ -13,7 +13,7 @@
 using mt::Mat;
 
 
-int main() {
+MT_TEST_MAIN {
   // Scalar DARE x = a^2 x - a^2 b^2 x^2 / (r + b^2 x) + q has a closed form.
   {
     Mat A(1, 1), B(1, 1), Q(1, 1), R(1, 1);

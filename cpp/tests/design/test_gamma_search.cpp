@@ -37,7 +37,7 @@ int bisection_trials(double lo, double hi, double root, double tol) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   const double tol = 1e-6;
   {
     // A linear margin f = gamma - 3: the secant lands on the root exactly.

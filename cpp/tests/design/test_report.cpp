@@ -10,7 +10,7 @@
 using mt::CheckName;
 using mt::Severity;
 
-int main() {
+MT_TEST_MAIN {
   std::set<std::string> names;
   int count = 0;
   for (int i = 0; i <= int(CheckName::kSteadyStateDisturbanceGain); ++i, ++count) {

@@ -13,7 +13,7 @@
 
 using mt::Mat;
 
-int main() {
+MT_TEST_MAIN {
   const mt::Plant p = mt_test::double_integrator();
   const mt::Weights w = mt_test::double_integrator_weights();
   const mt::Tolerances tol;

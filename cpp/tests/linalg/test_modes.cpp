@@ -8,7 +8,7 @@
 
 using mt::Mat;
 
-int main() {
+MT_TEST_MAIN {
   // diag(2, 0.5) with B reaching only the second state: the mode 2 is unreachable, along x0.
   Mat A(2, 2), B(2, 1);
   A << 2.0, 0.0, 0.0, 0.5;

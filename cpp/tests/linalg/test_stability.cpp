@@ -8,7 +8,7 @@
 
 using mt::Mat;
 
-int main() {
+MT_TEST_MAIN {
   Mat S(3, 3);
   S << 0.5, 1.0, 0.0, 0.0, 0.9, 0.3, -0.1, 0.0, 0.2;
   const mt::StabilityCheck alone = mt::check_stable(S);

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "asan.hpp"
+#include "check.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/models/quadrotor.hpp"
 
@@ -46,7 +47,7 @@ Vec hover_abs(const mt::QuadrotorParams& p) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   const mt::QuadrotorParams p;
 
   // Parameters of quadrotor.md (table values are rounded to 4 digits).

@@ -31,7 +31,7 @@ Matrix3d rz(double a) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   const double angles[][3] = {{0, 0, 0}, {0.3, -0.2, 1.1}, {-1.0, 0.7, -2.5}, {2.0, 1.4, 3.0}};
   // Products of three unit-size factors: a few ulps each, 1e-15 is ~5 ulps.
   for (const auto& a : angles) {

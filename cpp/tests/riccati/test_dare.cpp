@@ -20,7 +20,7 @@ namespace {
 double rel(const Mat& a, const Mat& b) { return (a - b).norm() / b.norm(); }
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   // Stein: S'WS - W = C and S W S' - W = C solved to rounding for a non-normal stable S.
   {
     Mat S(3, 3);

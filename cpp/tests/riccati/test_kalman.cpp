@@ -7,7 +7,7 @@
 
 using mt::Mat;
 
-int main() {
+MT_TEST_MAIN {
   // x+ = a x + w, y = x + v, E w^2 = q, E v^2 = rv: the prior covariance solves
   // P = a^2 P rv / (P + rv) + q, i.e. P^2 + (rv (1 - a^2) - q) P - q rv = 0.
   {

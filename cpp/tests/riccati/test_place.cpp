@@ -51,7 +51,7 @@ static CVec poles_of(std::initializer_list<cd> list) {
   return p;
 }
 
-int main() {
+MT_TEST_MAIN {
   std::srand(11);
   const cd i1(0, 1);
 

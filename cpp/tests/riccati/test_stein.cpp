@@ -59,7 +59,7 @@ void check_case(const Mat& S, unsigned seed) {
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   // Random non-normal matrices (complex pairs and real eigenvalues mixed), scaled stable.
   for (long n : {1L, 2L, 3L, 7L, 20L, 60L}) {
     Mat S = random_matrix(n, unsigned(n));

@@ -60,7 +60,7 @@ void random_sequence(mt::BufferPool& pool, unsigned seed, int ops, bool check_ea
 
 }  // namespace
 
-int main() {
+MT_TEST_MAIN {
   // The bug this guards against: a buffer reused for a smaller request was cached again
   // with the smaller size, so the pool held more than it accounted.
   {

@@ -83,7 +83,7 @@ static mt::Plant make_plant() {
   return p;
 }
 
-int main() {
+MT_TEST_MAIN {
   const mt::Plant plant = make_plant();
   const long n = plant.n(), nd = plant.nd(), m = plant.m(), r = plant.r(), p = plant.p();
   const Mat Kx = 0.1 * Mat::Random(m, n), KS2 = Mat::Random(m, r), Kr = Mat::Random(m, r);

@@ -11,7 +11,7 @@
 using mt::Mat;
 using mt::Vec;
 
-int main() {
+MT_TEST_MAIN {
   const double kCanary = 12345.0;
   int shapes = 0;
   for (long rows = 1; rows <= 75; rows += (rows < 36 ? 1 : 13)) {

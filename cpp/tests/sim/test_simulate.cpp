@@ -7,7 +7,7 @@
 
 using mt::Mat;
 
-int main() {
+MT_TEST_MAIN {
   const double a = 0.95, b = 0.5, g = 0.3;
   mt::Plant plant;
   plant.A = Mat::Constant(1, 1, a);

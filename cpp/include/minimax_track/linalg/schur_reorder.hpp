@@ -20,4 +20,9 @@ void schur_swap_adjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, long k);
 /// each group; returns their number k, so that T's trailing k x k block holds them.
 long schur_move_to_end(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, std::vector<bool> selected);
 
+/// Moves the diagonal entries i with selected[i] to the front of T, keeping the order within
+/// each group; returns their number k, so that U's leading k columns span their invariant
+/// subspace.
+long schur_move_to_front(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, const std::vector<bool>& selected);
+
 }  // namespace mt
