@@ -84,6 +84,8 @@ target_include_directories(minimax_track_core PUBLIC
 target_link_libraries(minimax_track_core PUBLIC Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(minimax_track_core PUBLIC Threads::Threads)
+# dlopen, for the optional run-time BLAS (linalg/blas.hpp)
+target_link_libraries(minimax_track_core PUBLIC ${CMAKE_DL_LIBS})
 # Unity batches: most of the core's compile time is GCC instantiating the same Eigen
 # decompositions (EigenSolver, JacobiSVD, complex Schur, ...) in every file (EigenSolver
 # alone: 6 s before any code is generated, 13 s at -O3, measured on a loaded machine);

@@ -62,6 +62,10 @@ static mt_bind::Register register_riccati([](py::module_& m) {
 
   m.def("solve_dare", &mt::solve_dare, py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
         py::arg("S"), py::arg("options"), release());
+  m.def("dare_and_gain", &mt::dare_and_gain, py::arg("A"), py::arg("B"), py::arg("Q"),
+        py::arg("R"), py::arg("S"), py::arg("options"), release());
+  m.def("riccati_gain", &mt::riccati_gain, py::arg("A"), py::arg("B"), py::arg("R"), py::arg("S"),
+        py::arg("X"), release());
   m.def("dlqr", &mt::dlqr, py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("N"),
         py::arg("options"), release());
   m.def("dlqe", &mt::dlqe, py::arg("A"), py::arg("G"), py::arg("C"), py::arg("QN"), py::arg("RN"),

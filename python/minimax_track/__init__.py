@@ -13,6 +13,7 @@ Where things are (Python side; each module converts and checks its inputs with
   on the inputs of :mod:`.sim_inputs`; :mod:`.metrics`; :mod:`.loop_statespace` (the loop as
   an LTI system, for python-control); :mod:`.signals` (references, noise, earth frame);
 * analysis: :mod:`.norms` (``hinf_norm``, ``sigma_max_response``);
+* :mod:`.blas` (the run-time BLAS of the large products, ``build_info``);
 * :mod:`.errors`; :mod:`.models` (the quadrotor), :mod:`.scenarios` (Section V),
   :mod:`.study` (parameter studies), :mod:`.cli` (``minimax-track``).
 """
@@ -26,6 +27,7 @@ if _os.environ.get("MINIMAX_TRACK_CORE_DIR"):
 from .errors import (DesignError, IllConditionedWarning, IndefiniteCostWarning,  # noqa: E402
                      InfeasibleError, InputError, NumericalError, UnboundedWarning)
 from . import signals  # noqa: E402
+from .blas import build_info, use_blas  # noqa: E402
 from .bounds import (LoopPeakGains, PaperBounds, decay_bound, error_bound,  # noqa: E402
                      loop_peak_gains, paper_bounds, peak_gain, ramp_error)
 from .controller import Controller  # noqa: E402
@@ -65,7 +67,13 @@ __all__ = [
     "paper_bounds", "PaperBounds",
     # signals: references, disturbances, noise sources, the earth frame
     "signals", "GaussianNoise", "UniformNoise", "EarthFrame", "realisation_seed",
+    # the build and its kernels: the run-time BLAS of the large products
+    "build_info", "use_blas",
     # errors and warnings
     "DesignError", "InputError", "NumericalError", "InfeasibleError", "IllConditionedWarning",
     "UnboundedWarning", "IndefiniteCostWarning",
 ]
+
+from .blas import _load_at_import as _load_blas  # noqa: E402
+
+_load_blas()  # MINIMAX_TRACK_BLAS (default: scipy-openblas32's OpenBLAS when installed)

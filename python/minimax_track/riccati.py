@@ -139,30 +139,6 @@ def _split(fname, args, names, weights, optional):
     return mats, rest[:len(weights)], list(rest[len(weights):])
 
 
-def _gain(A, B, R, S, X):
-    """``G = (R + B'XB)^-1 (B'XA + S')`` and ``eig(A - B G)`` of a verified stabilising X,
-    checked: rounding in G must not undo the stability the core certified."""
-    rhs = B.T @ X @ A
-    if S.size:
-        rhs = rhs + S.T
-    W = R + B.T @ X @ B
-    try:
-        G = np.linalg.solve(W, rhs) if B.shape[1] else np.zeros((0, A.shape[0]))
-    except np.linalg.LinAlgError:
-        G = np.full(rhs.shape, np.nan)
-    if not (np.all(np.isfinite(G)) and np.all(np.isfinite(B @ G))):
-        raise NumericalError("the gain (R + B'XB)^-1 (B'XA + S') of the verified Riccati solution "
-                             "is not finite: R + B'XB is singular or the products overflow "
-                             f"(max |X_ij| = {np.abs(X).max(initial=0.0):.3g})")
-    L = np.linalg.eigvals(A - B @ G)
-    radius = max(np.abs(L), default=0.0)
-    if not radius < 1:
-        raise NumericalError(f"the gain of the verified Riccati solution does not stabilise: "
-                             f"spectral radius of A - B G = {radius:.17g} (R + B'XB has condition "
-                             f"number {np.linalg.cond(W):.3g})")
-    return G, L
-
-
 def _generalized_residual(A, B, Q, R, S, E, X, G):
     """Relative residual of ``A'XA - E'XE - (A'XB + S) G + Q`` (G the gain), as the core
     measures the standard equation's: the residual over the sum of its terms' norms."""
@@ -256,15 +232,14 @@ def dare(A, B, Q, R=None, S=None, E=None, stabilizing=True, method=None):
     S = as_matrix(S, "S", allow_none=True)
     opt = _options(method=_method(method))
     if E is None:
-        res = _solve(A, B, Q, R, S, opt)
-        _warn_if_ill_conditioned(res, "the Riccati equation")
-        G, L = _gain(A, B, R, S, res.X)
-        return res.X, L, G
+        res = _core.dare_and_gain(A, B, Q, R, S, opt)  # the gain and eig(A - B G), checked
+        _warn_if_ill_conditioned(res.dare, "the Riccati equation")
+        return res.S, res.E, res.K
     Ar, Br, Einv, E = _reduce_descriptor(A, B, E)
-    res = _solve(Ar, Br, Q, R, S, opt)
-    _warn_if_ill_conditioned(res, "the Riccati equation")
-    Y = res.X  # Y = E'XE
-    G, L = _gain(Ar, Br, R, S, Y)  # B'XB = Br'Y Br and B'XA = Br'Y Ar: the same gain
+    res = _core.dare_and_gain(Ar, Br, Q, R, S, opt)
+    _warn_if_ill_conditioned(res.dare, "the Riccati equation")
+    # Y = E'XE: B'XB = Br'Y Br and B'XA = Br'Y Ar, so Y's gain is X's
+    Y, G, L = res.S, res.K, res.E
     X = Einv.T @ Y @ Einv
     X = 0.5 * (X + X.T)
     residual = _generalized_residual(A, B, Q, R, S, E, X, G)
@@ -344,10 +319,9 @@ def dlqr(*args, N=None, method=None):
     warnings.warn(f"{indefinite}, as the LQR cost [Q N; N' R] needs; solving the Riccati "
                   "equation anyway (as python-control does): its stabilising solution need not "
                   "minimise the cost", IndefiniteCostWarning, stacklevel=2)
-    d = _solve(A, B, Q, R, N, opt)
-    _warn_if_ill_conditioned(d, "the LQR Riccati equation")
-    K, E = _gain(A, B, R, N, d.X)
-    return K, d.X, E
+    res = _core.dare_and_gain(A, B, Q, R, N, opt)
+    _warn_if_ill_conditioned(res.dare, "the LQR Riccati equation")
+    return res.K, res.S, res.E
 
 
 def _kalman(A, G, C, QN, RN, method=None):

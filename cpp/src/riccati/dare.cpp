@@ -71,33 +71,30 @@ SdaIteration::SdaIteration(const Mat& A, const Mat& G, const Mat& H) : A_(A), G_
 
 double SdaIteration::step(double breakdown_cond) {
   const long n = A_.rows();
-  W_.noalias() = G_ * H_;
+  // The products and the LU go to the BLAS when one is loaded (linalg/blas.hpp): they are
+  // all of the O(n^3) work here.
+  gemm(G_, false, H_, false, W_);
   W_.diagonal().array() += 1.0;
   lu_.compute(W_);
   // The pivot ratio is free; the 1-norm condition estimate (as costly as the LU at small
   // n) is only needed when the pivots hint at near-singularity.
-  const auto piv = lu_.matrixLU().diagonal().cwiseAbs();
-  double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
-  double cond = pmin > 0.0 ? pmax / pmin : INFINITY;
-  if (!(cond < 1e8)) {
-    double rc = lu_.rcond();
-    cond = rc > 0.0 ? 1.0 / rc : INFINITY;
-  }
+  double cond = lu_.pivot_ratio();
+  if (!(cond < 1e8)) cond = lu_.condition_estimate();
   if (!(cond < breakdown_cond))
     throw Error(ErrorCode::kBreakdown,
                 "doubling broke down: I + G_k H_k is singular to working precision "
                 "(condition estimate " + fmt(cond) + " > " + fmt(breakdown_cond) + ")");
   rhs_.leftCols(n) = A_;
   rhs_.rightCols(n) = G_;
-  sol_ = lu_.solve(rhs_);  // [(I + G H)^-1 A, (I + G H)^-1 G]
+  lu_.solve(rhs_, sol_);  // [(I + G H)^-1 A, (I + G H)^-1 G]
   // H+ = H + A' H (I + G H)^-1 A
-  t1_.noalias() = H_ * sol_.leftCols(n);
-  H_.noalias() += A_.transpose() * t1_;
+  gemm(H_, false, sol_.leftCols(n), false, t1_);
+  gemm_add(A_, true, t1_, false, H_);
   // G+ = G + A (I + G H)^-1 G A'
-  t1_.noalias() = A_ * sol_.rightCols(n);
-  G_.noalias() += t1_ * A_.transpose();
+  gemm(A_, false, sol_.rightCols(n), false, t1_);
+  gemm_add(t1_, false, A_, true, G_);
   // A+ = A (I + G H)^-1 A
-  t2_.noalias() = A_ * sol_.leftCols(n);
+  gemm(A_, false, sol_.leftCols(n), false, t2_);
   A_.swap(t2_);
   symmetrize(G_);
   symmetrize(H_);

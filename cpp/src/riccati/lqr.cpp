@@ -1,8 +1,44 @@
 #include "minimax_track/riccati/lqr.hpp"
 
+#include <utility>
+
+#include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
 namespace mt {
+
+LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, const Mat& X) {
+  LqrResult res;
+  res.S = X;
+  const Mat BtX = B.transpose() * X;
+  Mat rhs = BtX * A;
+  if (S.size() != 0) rhs += S.transpose();
+  const Mat W = R + BtX * B;
+  const Eigen::PartialPivLU<Mat> lu(W);
+  res.K = B.cols() == 0 ? Mat(0, A.rows()) : Mat(lu.solve(rhs));
+  const Mat closed = A - B * res.K;
+  if (!res.K.allFinite() || !closed.allFinite())
+    throw Error(ErrorCode::kNotVerified,
+                "the gain (R + B'XB)^-1 (B'XA + S') of the verified Riccati solution is not "
+                "finite: R + B'XB is singular or the products overflow (max |X_ij| = " +
+                    fmt(X.cwiseAbs().maxCoeff()) + ")");
+  res.E = Eigen::EigenSolver<Mat>(closed, false).eigenvalues();
+  const double radius = res.E.size() ? res.E.cwiseAbs().maxCoeff() : 0.0;
+  if (!(radius < 1.0))
+    throw Error(ErrorCode::kNotVerified,
+                "the gain of the verified Riccati solution does not stabilise: spectral radius "
+                "of A - B K = " + fmt(radius, 17) + " (R + B'XB has reciprocal condition "
+                "estimate " + fmt(lu.rcond()) + ")");
+  return res;
+}
+
+LqrResult dare_and_gain(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
+                        const DareOptions& opt) {
+  DareResult solved = solve_dare(A, B, Q, R, S, opt);
+  LqrResult res = riccati_gain(A, B, R, S, solved.X);
+  res.dare = std::move(solved);
+  return res;
+}
 
 LqrResult dlqr(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& N,
                const DareOptions& opt) {
@@ -19,15 +55,7 @@ LqrResult dlqr(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat
     check_finite(N, "N");
     check_psd(Q - N * R.llt().solve(N.transpose()), "Q - N R^-1 N'");
   }
-  LqrResult res;
-  res.dare = solve_dare(A, B, Q, R, N, opt);
-  res.S = res.dare.X;
-  Mat BtS = B.transpose() * res.S;
-  Mat rhs = BtS * A;
-  if (N.size() != 0) rhs += N.transpose();
-  res.K = (R + BtS * B).ldlt().solve(rhs);
-  res.E = Eigen::EigenSolver<Mat>(A - B * res.K, false).eigenvalues();
-  return res;
+  return dare_and_gain(A, B, Q, R, N, opt);
 }
 
 }  // namespace mt

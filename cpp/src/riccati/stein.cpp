@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 namespace mt {
@@ -37,11 +38,8 @@ Small small_stein(const Small& Ma, const Small& Mb, const Small& rhs) {
 SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
   const long n = S.rows();
   if (n == 0) return;
-  Eigen::RealSchur<Mat> schur(S);
-  if (schur.info() != Eigen::Success)
+  if (!real_schur(S, T_, U_))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
     throw Error(ErrorCode::kBreakdown, "Stein equation: the Schur form of the closed loop failed");
-  T_ = schur.matrixT();
-  U_ = schur.matrixU();
   Tt_ = T_.transpose();  // solve() walks T by rows: contiguous as the columns of T'
   // Diagonal blocks: 2 x 2 where the subdiagonal is nonzero (Eigen splits real pairs).
   lambda_.resize(n);

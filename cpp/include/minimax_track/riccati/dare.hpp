@@ -19,6 +19,7 @@
 
 #include <string>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/linalg.hpp"
 
 namespace mt {
@@ -80,7 +81,7 @@ class SdaIteration {
 
  private:
   Mat A_, G_, H_, W_, rhs_, sol_, t1_, t2_;
-  Eigen::PartialPivLU<Mat> lu_;
+  LuFactor lu_;
 };
 
 /// Solves X = A'X(I + G X)^-1 A + H by doubling and verifies the result (residual; with

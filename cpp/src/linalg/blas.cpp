@@ -1,0 +1,208 @@
+#include "minimax_track/linalg/blas.hpp"
+
+#include <dlfcn.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "minimax_track/linalg/error.hpp"
+
+namespace mt {
+
+namespace {
+
+// Fortran BLAS/LAPACK calling convention, 32-bit integers (scipy-openblas32, reference BLAS).
+using DgemmFn = void (*)(const char*, const char*, const int*, const int*, const int*,
+                         const double*, const double*, const int*, const double*, const int*,
+                         const double*, double*, const int*);
+using DgetrfFn = void (*)(const int*, const int*, double*, const int*, int*, int*);
+using DgetrsFn = void (*)(const char*, const int*, const int*, const double*, const int*,
+                          const int*, double*, const int*, int*);
+using DgeconFn = void (*)(const char*, const int*, const double*, const int*, const double*,
+                          double*, double*, int*, int*);
+using DgeesFn = void (*)(const char*, const char*, int (*)(const double*, const double*),
+                         const int*, double*, const int*, int*, double*, double*, double*,
+                         const int*, double*, const int*, int*, int*);
+using SetThreadsFn = void (*)(int);
+using CorenameFn = char* (*)();
+
+}  // namespace
+
+struct BlasBackend {
+  DgemmFn dgemm = nullptr;
+  DgetrfFn dgetrf = nullptr;
+  DgetrsFn dgetrs = nullptr;
+  DgeconFn dgecon = nullptr;
+  DgeesFn dgees = nullptr;
+  BlasInfo info;
+};
+
+namespace {
+
+
+// Published once per load_blas and never freed, so that a kernel running while another
+// load happens never sees a dangling table.
+std::atomic<const BlasBackend*> g_blas_backend{nullptr};
+
+const BlasBackend* blas_backend_for(long smallest_dimension) {
+  const BlasBackend* b = g_blas_backend.load(std::memory_order_acquire);
+  return b && smallest_dimension >= b->info.min_size ? b : nullptr;
+}
+
+template <class Fn>
+Fn blas_symbol(void* lib, const std::string& name, const std::string& path) {
+  void* p = dlsym(lib, name.c_str());
+  if (!p)
+    throw Error(ErrorCode::kInvalidOption, "the BLAS library " + path + " has no symbol " + name);
+  return reinterpret_cast<Fn>(p);
+}
+
+void blas_gemm_into(const MatView& A, bool ta, const MatView& B, bool tb, double beta, Mat& C) {
+  const long m = ta ? A.cols() : A.rows(), k = ta ? A.rows() : A.cols();
+  const long n = tb ? B.rows() : B.cols();
+  if (const BlasBackend* b = blas_backend_for(std::min({m, n, k}))) {
+    const int im = int(m), in = int(n), ik = int(k), lda = int(std::max<long>(1, A.outerStride())),
+              ldb = int(std::max<long>(1, B.outerStride())), ldc = int(std::max<long>(1, m));
+    const double one = 1.0;
+    b->dgemm(ta ? "T" : "N", tb ? "T" : "N", &im, &in, &ik, &one, A.data(), &lda, B.data(), &ldb,
+             &beta, C.data(), &ldc);
+    return;
+  }
+  if (beta == 0.0) C.setZero();  // beta is 0 (gemm) or 1 (gemm_add)
+  if (!ta && !tb) C.noalias() += A * B;
+  else if (ta && !tb) C.noalias() += A.transpose() * B;
+  else if (!ta && tb) C.noalias() += A * B.transpose();
+  else C.noalias() += A.transpose() * B.transpose();
+}
+
+}  // namespace
+
+void load_blas(const std::string& path, const std::string& prefix, long min_size) {
+  if (min_size < 1)
+    throw Error(ErrorCode::kInvalidOption, "min_size must be >= 1, got " + std::to_string(min_size));
+  // OpenBLAS sizes its thread pool when it is loaded, from this variable: with one thread no
+  // idle workers spin beside the core's own (measured: 3 % of a solve otherwise).
+  const char* before = std::getenv("OPENBLAS_NUM_THREADS");
+  const std::string saved = before ? before : "";
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
+  void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (before) setenv("OPENBLAS_NUM_THREADS", saved.c_str(), 1);
+  else unsetenv("OPENBLAS_NUM_THREADS");
+  if (!lib) {
+    const char* why = dlerror();
+    throw Error(ErrorCode::kInvalidOption,
+                "cannot load the BLAS library " + path + ": " + (why ? why : "unknown error"));
+  }
+  auto* b = new BlasBackend;
+  try {
+    b->dgemm = blas_symbol<DgemmFn>(lib, prefix + "dgemm_", path);
+    b->dgetrf = blas_symbol<DgetrfFn>(lib, prefix + "dgetrf_", path);
+    b->dgetrs = blas_symbol<DgetrsFn>(lib, prefix + "dgetrs_", path);
+    b->dgecon = blas_symbol<DgeconFn>(lib, prefix + "dgecon_", path);
+    b->dgees = blas_symbol<DgeesFn>(lib, prefix + "dgees_", path);
+  } catch (...) {
+    delete b;
+    throw;
+  }
+  if (void* p = dlsym(lib, (prefix + "openblas_set_num_threads").c_str()))
+    reinterpret_cast<SetThreadsFn>(p)(1);
+  if (void* p = dlsym(lib, (prefix + "openblas_get_corename").c_str()))
+    if (const char* name = reinterpret_cast<CorenameFn>(p)()) b->info.core = name;
+  b->info.loaded = true;
+  b->info.library = path;
+  b->info.min_size = min_size;
+  g_blas_backend.store(b, std::memory_order_release);
+}
+
+void unload_blas() { g_blas_backend.store(nullptr, std::memory_order_release); }
+
+BlasInfo blas_info() {
+  const BlasBackend* b = g_blas_backend.load(std::memory_order_acquire);
+  return b ? b->info : BlasInfo{};
+}
+
+void gemm(const MatView& A, bool transpose_a, const MatView& B, bool transpose_b, Mat& C) {
+  C.resize(transpose_a ? A.cols() : A.rows(), transpose_b ? B.rows() : B.cols());
+  blas_gemm_into(A, transpose_a, B, transpose_b, 0.0, C);
+}
+
+void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpose_b, Mat& C) {
+  blas_gemm_into(A, transpose_a, B, transpose_b, 1.0, C);
+}
+
+bool real_schur(const Mat& S, Mat& T, Mat& U) {
+  const BlasBackend* b = blas_backend_for(S.rows());
+  if (!b) {
+    Eigen::RealSchur<Mat> schur(S);
+    if (schur.info() != Eigen::Success) return false;
+    T = schur.matrixT();
+    U = schur.matrixU();
+    return true;
+  }
+  const int n = int(S.rows());
+  T = S;
+  U.resize(n, n);
+  Eigen::VectorXd wr(n), wi(n);
+  int sdim = 0, info = 0, lwork = -1;
+  double query = 0.0;
+  b->dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
+           &query, &lwork, nullptr, &info);
+  lwork = std::max(3 * n, int(query));
+  Eigen::VectorXd work(lwork);
+  b->dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
+           work.data(), &lwork, nullptr, &info);
+  return info == 0;
+}
+
+void LuFactor::compute(const Mat& W) {
+  lapack_ = blas_backend_for(W.rows());
+  if (!lapack_) {
+    eigen_lu_.compute(W);
+    return;
+  }
+  lu_ = W;
+  const int n = int(W.rows());
+  pivots_.resize(n);
+  norm1_ = n ? W.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
+  int info = 0;  // > 0: an exact zero pivot, which pivot_ratio() reports as Inf
+  lapack_->dgetrf(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+}
+
+double LuFactor::pivot_ratio() const {
+  const auto piv = (lapack_ ? lu_ : eigen_lu_.matrixLU()).diagonal().cwiseAbs();
+  if (piv.size() == 0) return 1.0;
+  const double pmin = piv.minCoeff();
+  return pmin > 0.0 ? piv.maxCoeff() / pmin : std::numeric_limits<double>::infinity();
+}
+
+double LuFactor::condition_estimate() const {
+  double rc = 0.0;
+  if (!lapack_) {
+    rc = eigen_lu_.rcond();
+  } else {
+    const int n = int(lu_.rows());
+    Eigen::VectorXd work(4 * std::max(1, n));
+    Eigen::VectorXi iwork(std::max(1, n));
+    int info = 0;
+    lapack_->dgecon("1", &n, lu_.data(), &n, &norm1_, &rc, work.data(), iwork.data(), &info);
+  }
+  return rc > 0.0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
+}
+
+void LuFactor::solve(const Mat& B, Mat& X) const {
+  if (!lapack_) {
+    X = eigen_lu_.solve(B);
+    return;
+  }
+  X = B;
+  const int n = int(lu_.rows()), nrhs = int(B.cols());
+  int info = 0;
+  lapack_->dgetrs("N", &n, &nrhs, lu_.data(), &n, pivots_.data(), X.data(), &n, &info);
+}
+
+}  // namespace mt

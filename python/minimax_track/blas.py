@@ -1,0 +1,117 @@
+"""The run-time BLAS for the large dense kernels, and what the core was built with.
+
+The compiled core targets baseline x86-64, so Eigen's own products use SSE2 only. When
+PyPI's ``scipy-openblas32`` is installed (a dependency on Linux x86_64), its OpenBLAS, built
+with DYNAMIC_ARCH, is loaded at import and takes the large products and LU factorizations of
+the Riccati doubling: OpenBLAS picks AVX2 + FMA or AVX-512 kernels for the CPU it runs on,
+and baseline ones on an older CPU (never an illegal instruction). Below ``min_size`` rows
+Eigen's kernels stay faster (calls cost more than they save) and are kept.
+
+Results differ from Eigen's kernels at the rounding level only (another summation order), and
+between CPUs for the same reason; every solution is verified as before (residual, stability
+certificate). Set ``MINIMAX_TRACK_BLAS=eigen`` before the import to keep Eigen's kernels (for
+debugging, or bit-for-bit comparisons across machines), or to a library's path to load that
+one; :func:`use_blas` switches at run time.
+"""
+
+import os
+import warnings
+
+from . import _core
+from .errors import InputError
+
+#: The environment variable read at import: "eigen" (or "off", "0"), "auto", or a path.
+ENV = "MINIMAX_TRACK_BLAS"
+#: Smallest dimension of a kernel sent to the BLAS (benchmarks/README.md, "Run-time BLAS":
+#: below about 40 rows Eigen's SSE2 kernels are as fast as OpenBLAS's calls).
+MIN_SIZE = 40
+
+_OFF = ("eigen", "off", "0", "none", "")
+
+
+def _scipy_openblas():
+    """Path of scipy-openblas32's library, or None when it is not installed."""
+    try:
+        import scipy_openblas32
+    except ImportError:
+        return None
+    lib_dir = scipy_openblas32.get_lib_dir()
+    return os.path.join(lib_dir, scipy_openblas32.get_library(fullname=True))
+
+
+def use_blas(library="auto", *, prefix=None, min_size=MIN_SIZE):
+    """Choose the kernels of the large dense products.
+
+    Parameters
+    ----------
+    library : {"auto", "eigen"} or str
+        "auto": scipy-openblas32's OpenBLAS when installed, else Eigen's kernels. "eigen"
+        (or None): Eigen's kernels for everything. Otherwise the path of a BLAS + LAPACK
+        shared library (Fortran interface, 32-bit integers).
+    prefix : str, optional
+        Prefix of the library's symbol names: "scipy_" for scipy-openblas (the default when
+        the file name starts with ``libscipy_openblas``), "" otherwise.
+    min_size : int
+        Kernels whose smallest dimension is below this stay with Eigen.
+
+    Returns
+    -------
+    dict
+        ``build_info()["blas"]`` after the change.
+
+    Raises
+    ------
+    InputError
+        "auto" without scipy-openblas32 is not an error (Eigen's kernels are kept); a path
+        that cannot be loaded, or lacks a symbol, is, and names it.
+    """
+    if library is None or str(library).lower() in _OFF:
+        _core.unload_blas()
+        return build_info()["blas"]
+    if library == "auto":
+        library = _scipy_openblas()
+        if library is None:
+            _core.unload_blas()
+            return build_info()["blas"]
+    library = os.fspath(library)
+    if prefix is None:
+        prefix = "scipy_" if os.path.basename(library).startswith("libscipy_openblas") else ""
+    if isinstance(min_size, bool) or not isinstance(min_size, int):
+        raise InputError(f"min_size must be an int, got {min_size!r}")
+    _core.load_blas(library, prefix, min_size)
+    return build_info()["blas"]
+
+
+def build_info():
+    """What the compiled core was built with and which kernels it runs.
+
+    Returns
+    -------
+    dict
+        ``compiler``, ``eigen`` (version), ``simd`` (the instruction sets Eigen's kernels were
+        compiled for) and ``blas``: ``{"loaded", "library", "core", "min_size"}``, ``core``
+        being OpenBLAS's kernel family for this CPU (e.g. "Haswell", "SkylakeX").
+
+    Examples
+    --------
+    >>> import minimax_track as mt
+    >>> sorted(mt.build_info())
+    ['blas', 'compiler', 'eigen', 'simd']
+    """
+    info = _core.build_info()
+    b = info.blas
+    return {"compiler": info.compiler, "eigen": info.eigen, "simd": info.simd,
+            "blas": {"loaded": b.loaded, "library": b.library, "core": b.core,
+                     "min_size": b.min_size}}
+
+
+def _load_at_import():
+    """The choice of MINIMAX_TRACK_BLAS (default "auto"); a failure warns, as the package
+    must still import."""
+    choice = os.environ.get(ENV, "auto")
+    try:
+        use_blas(choice)
+    except Exception as exc:  # noqa: BLE001 - any failure here must not break the import
+        warnings.warn(f"{ENV}={choice!r}: {exc}; using Eigen's kernels", RuntimeWarning,
+                      stacklevel=2)
+        _core.unload_blas()

@@ -1,0 +1,116 @@
+"""The run-time BLAS (minimax_track.blas, cpp/.../linalg/blas.hpp): what build_info reports,
+the same answers with and without it (to rounding), and clear errors for a library that
+cannot serve."""
+
+import ctypes.util
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import minimax_track as mt
+from minimax_track import blas
+
+HAVE_OPENBLAS = blas._scipy_openblas() is not None
+needs_openblas = pytest.mark.skipif(not HAVE_OPENBLAS, reason="scipy-openblas32 not installed")
+
+
+@pytest.fixture
+def restore_blas():
+    before = mt.build_info()["blas"]
+    yield
+    mt.use_blas(before["library"] or "eigen", min_size=before["min_size"] or blas.MIN_SIZE)
+
+
+def test_build_info_names_compiler_eigen_simd_and_blas():
+    info = mt.build_info()
+    assert info["compiler"] and info["eigen"].startswith("3.")
+    assert "SSE2" in info["simd"]  # the baseline x86-64 build (the wheel targets no more)
+    assert set(info["blas"]) == {"loaded", "library", "core", "min_size"}
+
+
+@needs_openblas
+def test_openblas_is_loaded_by_default_and_names_its_kernels():
+    # the test session imported the package without MINIMAX_TRACK_BLAS (conftest sets none)
+    if os.environ.get(blas.ENV, "auto") != "auto":
+        pytest.skip(f"{blas.ENV} is set")
+    b = mt.build_info()["blas"]
+    assert b["loaded"] and "scipy_openblas" in b["library"] and b["core"]
+
+
+def _stable(n, seed):
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n))
+    A *= 0.95 / max(abs(np.linalg.eigvals(A)))
+    return A, rng.standard_normal((n, 3))
+
+
+@needs_openblas
+@pytest.mark.parametrize("n", [blas.MIN_SIZE - 1, blas.MIN_SIZE, 90])
+def test_dare_with_and_without_openblas_agree(n, restore_blas):
+    A, B = _stable(n, n)
+    Q, R = np.eye(n), np.eye(3)
+    mt.use_blas("eigen")
+    eig = mt.solve_dare(A, B, Q, R, method="doubling")
+    assert not mt.build_info()["blas"]["loaded"]
+    mt.use_blas("auto")
+    ob = mt.solve_dare(A, B, Q, R, method="doubling")
+    assert mt.build_info()["blas"]["loaded"]
+    # Another summation order moves X by about cond * eps relative; 1e-10 leaves room for a
+    # condition of 1e5 (these equations: ~1e2-1e3, measured differences 1e-15 - 3e-14).
+    rel = np.abs(eig.X - ob.X).max() / np.abs(eig.X).max()
+    assert rel < 1e-10 and eig.condition < 1e5
+    if n < blas.MIN_SIZE:  # below the threshold every kernel is Eigen's: the same bits
+        assert rel == 0.0
+    assert ob.stabilizing  # and verified by the core, which raises otherwise
+
+
+@needs_openblas
+def test_design_with_and_without_openblas_agree(restore_blas):
+    # a 14-state quadrotor is below MIN_SIZE; a 48-state random plant takes the BLAS path in
+    # the gamma search's Riccati solves and in the certificates' Schur forms
+    from conftest import default_weights
+    from support.plants import random_plant
+
+    plant = random_plant(3, n=48)
+    w = default_weights(plant)
+    tol = 1e-6
+    mt.use_blas("eigen")
+    d_eig = mt.design(plant, w, gamma_tol=tol)
+    mt.use_blas("auto")
+    d_ob = mt.design(plant, w, gamma_tol=tol)
+    # Each gamma is verified feasible with an infeasible trial within tol * gamma below it,
+    # so the two lie within about 2 tol of each other; the gains move with gamma (slope
+    # O(1) here), so 1e-4 relative is ample and still catches a wrong kernel (O(1) errors).
+    assert abs(d_eig.gamma - d_ob.gamma) <= 2.5 * tol * d_eig.gamma
+    scale = np.abs(d_eig.Kx).max()
+    assert np.abs(d_eig.Kx - d_ob.Kx).max() <= 1e-4 * scale
+
+
+def test_a_library_that_cannot_serve_is_named_and_changes_nothing(restore_blas):
+    before = mt.build_info()["blas"]
+    with pytest.raises(mt.InputError, match="/nonexistent/libblas.so"):
+        mt.use_blas("/nonexistent/libblas.so")
+    libc = ctypes.util.find_library("c") or "libc.so.6"
+    with pytest.raises(mt.InputError, match="no symbol dgemm_"):
+        mt.use_blas(libc)
+    with pytest.raises(mt.InputError, match="min_size"):
+        mt.use_blas(libc, min_size=0)
+    with pytest.raises(mt.InputError, match="min_size must be an int"):
+        mt.use_blas("auto", min_size=40.5)
+    assert mt.build_info()["blas"] == before
+
+
+@pytest.mark.parametrize("value, loaded", [("eigen", False), ("/nonexistent/x.so", False)])
+def test_environment_variable_at_import(value, loaded):
+    code = ("import warnings, minimax_track as mt\n"
+            "print(mt.build_info()['blas']['loaded'])\n")
+    env = dict(os.environ, **{blas.ENV: value})
+    out = subprocess.run([sys.executable, "-W", "always", "-c", code], env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == str(loaded)
+    if value.startswith("/"):  # a library that cannot be loaded warns and keeps Eigen's kernels
+        assert "RuntimeWarning" in out.stderr and "/nonexistent/x.so" in out.stderr
