@@ -49,8 +49,8 @@ def use_blas(library="auto", *, prefix=None, min_size=MIN_SIZE):
         (or None): Eigen's kernels for everything. Otherwise the path of a BLAS + LAPACK
         shared library (Fortran interface, 32-bit integers).
     prefix : str, optional
-        Prefix of the library's symbol names: "scipy_" for scipy-openblas (the default when
-        the file name starts with ``libscipy_openblas``), "" otherwise.
+        Prefix of the library's symbol names: ``"scipy_"`` for scipy-openblas (the default
+        when the file name starts with ``libscipy_openblas``), ``""`` otherwise.
     min_size : int
         Kernels whose smallest dimension is below this stay with Eigen.
 
