@@ -21,16 +21,15 @@ PROGRESS_SECONDS = 5.0  # at most one progress line per 5 s: enough to see it mo
 def _run(cmd, say, **kw):
     """Run ``cmd``, streaming its output; a line to ``say`` every PROGRESS_SECONDS (and the
     last one). Returns (returncode, the whole output)."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            **kw)
     lines, last, shown = [], 0.0, None
-    for line in proc.stdout:
-        lines.append(line)
-        now = time.monotonic()
-        if now - last >= PROGRESS_SECONDS:
-            say(line.rstrip()[:150])
-            last, shown = now, line
-    proc.wait()
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          **kw) as proc:  # closes the pipe
+        for line in proc.stdout:
+            lines.append(line)
+            now = time.monotonic()
+            if now - last >= PROGRESS_SECONDS:
+                say(line.rstrip()[:150])
+                last, shown = now, line
     if lines and shown is not lines[-1]:
         say(lines[-1].rstrip()[:150])
     return proc.returncode, "".join(lines)

@@ -66,11 +66,11 @@ class Build:
         self._thread.start()
 
     def _stream(self, cmd):
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                text=True, env=_env(), preexec_fn=_lower_priority)
-        for line in proc.stdout:
-            self.lines.append(line)
-        return proc.wait()
+        with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              env=_env(), preexec_fn=_lower_priority) as proc:  # closes the pipe
+            for line in proc.stdout:
+                self.lines.append(line)
+        return proc.returncode
 
     def _work(self):
         try:
