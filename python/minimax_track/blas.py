@@ -14,6 +14,7 @@ debugging, or bit-for-bit comparisons across machines), or to a library's path t
 one; :func:`use_blas` switches at run time.
 """
 
+import importlib.util
 import os
 import warnings
 
@@ -30,13 +31,21 @@ _OFF = ("eigen", "off", "0", "none", "")
 
 
 def _scipy_openblas():
-    """Path of scipy-openblas32's library, or None when it is not installed."""
-    try:
-        import scipy_openblas32
-    except ImportError:
+    """Path of scipy-openblas32's library, or None when it is not installed.
+
+    Found without importing the package: its import reads its own metadata, 34 ms, a quarter
+    of this package's import (measured with -X importtime). The file is the one its
+    ``get_library(fullname=True)`` names: in its ``lib/``, starting with libscipy_openblas.
+    """
+    spec = importlib.util.find_spec("scipy_openblas32")
+    if spec is None or not spec.submodule_search_locations:
         return None
-    lib_dir = scipy_openblas32.get_lib_dir()
-    return os.path.join(lib_dir, scipy_openblas32.get_library(fullname=True))
+    lib_dir = os.path.join(spec.submodule_search_locations[0], "lib")
+    try:
+        names = sorted(f for f in os.listdir(lib_dir) if f.startswith("libscipy_openblas"))
+    except OSError:
+        return None
+    return os.path.join(lib_dir, names[0]) if names else None
 
 
 def use_blas(library="auto", *, prefix=None, min_size=MIN_SIZE):
