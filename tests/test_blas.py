@@ -40,6 +40,16 @@ def test_openblas_is_loaded_by_default_and_names_its_kernels():
     assert b["loaded"] and "scipy_openblas" in b["library"] and b["core"]
 
 
+@needs_openblas
+def test_the_library_found_is_the_one_scipy_openblas32_names():
+    # found without importing the package (blas._scipy_openblas); this imports it to compare
+    import scipy_openblas32
+
+    expected = os.path.join(scipy_openblas32.get_lib_dir(),
+                            scipy_openblas32.get_library(fullname=True))
+    assert os.path.samefile(blas._scipy_openblas(), expected)
+
+
 def _stable(n, seed):
     rng = np.random.default_rng(seed)
     A = rng.standard_normal((n, n))
