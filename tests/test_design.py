@@ -1,6 +1,7 @@
 """The six steps of mt.design against independent numpy formulas (ERRATA's one-page
 method) and against python-control, and the properties listed at the end of ERRATA."""
 
+import re
 import warnings
 
 import control
@@ -117,7 +118,10 @@ def test_gamma_is_smallest_feasible(case):
     infeasible = [t for t in log if not t["feasible"]]
     assert infeasible and all(t["failed"] in ("mdare", "P_psd", "hessian", "phi2_stable")
                               for t in infeasible)
-    below = max(t["gamma"] for t in infeasible if t["gamma"] < D.gamma)
+    # A trial whose doubling was stopped early is undecided: only a decided one may bound
+    # the result from below (the search re-checks a stopped one when it would).
+    decided = [t for t in infeasible if "stopped early" not in t["detail"]]
+    below = max(t["gamma"] for t in decided if t["gamma"] < D.gamma)
     assert (D.gamma - below) <= 1e-6 * D.gamma
     with pytest.raises(mt.InfeasibleError, match="not feasible: condition"):
         mt.design(plant, w, gamma=D.gamma * (1 - 1e-4))
@@ -241,6 +245,14 @@ def test_quadrotor_marginal_modes():
                 key=lambda t: t["gamma"])
     assert below["failed"] == "hessian"
     assert all(c["ok"] for c in D.report.values())
+    # Issue 14: trials without a stabilising solution stop their doubling early (at 12 to 16
+    # doublings, by how fast this search's converged solves were) instead of running to the
+    # cap of 32, and say so.
+    stopped = [t for t in D.gamma_log if "stopped early" in t["detail"]]
+    assert stopped and all(t["failed"] == "mdare" and t["gamma"] < D.gamma for t in stopped)
+    after = [int(re.search(r"stopped early after (\d+) doublings", t["detail"]).group(1))
+             for t in stopped]
+    assert all(12 <= k < 32 for k in after), after
 
 
 def test_step1_by_pole_placement():

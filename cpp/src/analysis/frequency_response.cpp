@@ -1,5 +1,6 @@
 #include "minimax_track/analysis/frequency_response.hpp"
 
+#include <algorithm>
 #include <complex>
 #include <limits>
 #include <utility>
@@ -28,17 +29,30 @@ CMat FrequencyResponse::at(double w) const {
   if (n == 0 || Bt_.cols() == 0 || Ct_.rows() == 0) return D_;  // G = D (no empty products)
   const std::complex<double> z = std::polar(1.0, w);
   // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
-  // n x n matrix is formed: O(n^2 m) per frequency.
-  RowCMat X(n, Bt_.cols());
+  // n x n matrix is formed: O(n^2 m) per frequency. Plain loops: at these sizes (n in the
+  // tens, m a few) Eigen's per-row products cost more in dispatch than in arithmetic (issue
+  // 14: they were half of sigma_max). At a pole 1 / 0 makes the response non-finite.
+  const long m = Bt_.cols();
+  RowCMat X(n, m);
   for (long i = n - 1; i >= 0; --i) {
-    const long k = n - 1 - i;
-    if (k > 0)
-      X.row(i).noalias() = Bt_.row(i) + T_.row(i).tail(k) * X.bottomRows(k);
-    else
-      X.row(i) = Bt_.row(i);
-    X.row(i) /= z - T_(i, i);
+    std::complex<double>* xi = &X(i, 0);
+    const std::complex<double>* ti = &T_(i, 0);
+    for (long c = 0; c < m; ++c) xi[c] = Bt_(i, c);
+    for (long k = i + 1; k < n; ++k) {
+      const std::complex<double> t = ti[k];
+      const std::complex<double>* xk = &X(k, 0);
+      for (long c = 0; c < m; ++c) xi[c] += t * xk[c];
+    }
+    // 1 / d as conj(d) / |d|^2 (no libgcc complex division) where |d|^2 neither overflows
+    // nor underflows; the general division otherwise (|T_ii| ~ 1e200 in the fuzz).
+    const std::complex<double> d = z - T_(i, i);
+    const double d2 = std::norm(d);
+    const std::complex<double> inv = d2 > 1e-290 && d2 < 1e290 ? std::conj(d) / d2 : 1.0 / d;
+    for (long c = 0; c < m; ++c) xi[c] *= inv;
   }
-  return D_ + Ct_ * X;
+  CMat G = D_;
+  G.noalias() += Ct_.lazyProduct(X);
+  return G;
 }
 
 double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
@@ -62,13 +76,16 @@ double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
   }
   // Squares below: scaled by the largest entry first, so that |G| near 1e200 or 1e-200
   // neither overflows nor underflows (JacobiSVD above scales itself).
-  const double scale = G.cwiseAbs().maxCoeff();
+  // (The larger of the largest |Re| and |Im|: within sqrt 2 of the largest modulus, which
+  // is all the scaling needs, without a hypot per entry.)
+  const double scale = std::max(G.real().cwiseAbs().maxCoeff(), G.imag().cwiseAbs().maxCoeff());
   if (scale == 0.0) return 0.0;
   const CMat Gs = G / scale;
   if (G.rows() == 1 || G.cols() == 1) return scale * Gs.norm();
   // The largest eigenvalue of the smaller Gram matrix: sigma_max^2 to relative rounding (only
   // small singular values lose digits by squaring), several times cheaper than a complex SVD.
-  const CMat W = Gs.rows() < Gs.cols() ? CMat(Gs * Gs.adjoint()) : CMat(Gs.adjoint() * Gs);
+  const CMat W = Gs.rows() < Gs.cols() ? CMat(Gs.lazyProduct(Gs.adjoint()))
+                                        : CMat(Gs.adjoint().lazyProduct(Gs));
   Eigen::SelfAdjointEigenSolver<CMat> es(W, Eigen::EigenvaluesOnly);
   return scale * std::sqrt(std::max(0.0, es.eigenvalues()(W.rows() - 1)));
 }

@@ -16,6 +16,12 @@ namespace {
 // than gamma_tol hi (0.45 < 1/2 leaves room for hi > lo).
 constexpr double kInside = 0.45;
 
+// Trials stop their MDARE's doubling early from this many doublings on (DareOptions::
+// stall_doublings): the converging trials measured settled by the ninth.
+constexpr int kStallDoublings = 12;
+// ... and from this many more than the slowest converged solve of the search so far.
+constexpr int kStallSlack = 4;
+
 // Where `t` measured `c` on the branch that matters: feasible, or failed exactly c (a trial
 // that failed an earlier condition has no stabilising P, so nothing later is comparable).
 bool measures(const GammaTrial& t, GammaFailure c) {
@@ -85,15 +91,60 @@ GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial
   return p;
 }
 
+namespace {
+
+// Shrinks [lo, hi] (indices into log: lo infeasible, hi feasible) to gamma_tol by the
+// proposals of propose_gamma; trial(g) runs and logs one trial, true when feasible. The
+// safeguard: an interpolating step is trusted while either the bracket halves every two steps
+// or the binding margin halves every step (superlinear convergence from one side, which the
+// next proposal's inside-the-bracket rule then closes).
+template <class Trial>
+void shrink_bracket(const std::vector<GammaTrial>& log, long& lo, long& hi, double gamma_tol,
+                    Trial&& trial) {
+  std::vector<double> widths{log[hi].gamma - log[lo].gamma};
+  double best = INFINITY;
+  bool bisect = false;
+  for (int k = 0; k < 200; ++k) {
+    const GammaTrial &a = log[lo], &b = log[hi];
+    if (!(b.gamma - a.gamma > gamma_tol * b.gamma)) break;
+    const GammaProposal p = propose_gamma(log, a, b, gamma_tol, bisect);
+    const bool feasible = trial(p.gamma);  // may grow log: a and b are not used after it
+    (feasible ? hi : lo) = long(log.size()) - 1;
+    const GammaTrial& t = log.back();
+    const double f = measures(t, p.binding) ? std::abs(search_margin(t, p.binding)) : INFINITY;
+    widths.push_back(log[hi].gamma - log[lo].gamma);
+    const size_t w = widths.size();
+    const bool halved = w >= 3 && widths[w - 1] <= 0.5 * widths[w - 3];
+    bisect = p.interpolated && w >= 3 && !halved && !(f <= 0.5 * best);
+    best = std::min(best, f);
+  }
+}
+
+}  // namespace
+
 GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
                                const Mat& Ru, const Mat& Rd, const DesignOptions& opt) {
   GammaSearchResult res;
+  // Trials may stop their MDARE's doubling early when it does not settle (a trial without a
+  // stabilising solution otherwise runs to the cap: twice a feasible one). That is a
+  // heuristic, so the trial that bounds the result from below is re-checked without it.
+  // The threshold adapts to the problem: kStallDoublings, or more than any converged solve
+  // of this search has needed (a slow plant's trials converge slowly, and A_k falls late).
+  DesignOptions early = opt, full = opt;
+  full.dare.stall_doublings = 0;
+  bool stop_early = true;
+  auto converged_in = [&](int doublings) {
+    early.dare.stall_doublings =
+        std::max(early.dare.stall_doublings, std::max(kStallDoublings, doublings + kStallSlack));
+  };
+  converged_in(0);
   // The trials are kept in res.log; lo and hi index it (-1: none yet).
   long lo = -1, hi = -1;
   auto trial = [&](double g) {
     check_cancelled();
     Mat P, K, M;
-    GammaTrial t = evaluate_gamma(phi, B, Bd, Q, Ru, Rd, g, opt, &P, &K, &M);
+    GammaTrial t = evaluate_gamma(phi, B, Bd, Q, Ru, Rd, g, stop_early ? early : full, &P, &K, &M);
+    if (t.doublings > 0) converged_in(t.doublings);
     res.log.push_back(t);
     if (t.feasible && (res.gamma == 0.0 || g < res.gamma)) {
       res.gamma = g;
@@ -109,7 +160,9 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   double g0 = 1.0;
   try {
     DareOptions dopt = opt.dare;
-    Mat Pl = solve_dare_sda(phi, B * Ru.llt().solve(B.transpose()), Q, dopt).X;
+    const DareResult lq = solve_dare_sda(phi, B * Ru.llt().solve(B.transpose()), Q, dopt);
+    converged_in(lq.iterations);
+    const Mat& Pl = lq.X;
     double lam = hessian_gamma_sq(Pl, Bd, Rd);
     if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
   } catch (const Error&) {
@@ -118,6 +171,18 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   double g = g0 * 1.01;
   while (!trial(g)) {
     lo = last();
+    if (g >= opt.gamma_max && stop_early) {
+      // Up to gamma_max without a feasible trial: before calling it infeasible, climb again
+      // with every solve decided (an early stop may have misjudged a slow convergence).
+      bool any = false;
+      for (const GammaTrial& t : res.log) any = any || t.stopped_early;
+      stop_early = false;
+      if (any) {
+        g = g0 * 1.01;
+        lo = -1;
+        continue;
+      }
+    }
     if (g >= opt.gamma_max) {
       const GammaTrial& t = res.log.back();
       throw Error(ErrorCode::kInfeasible,
@@ -127,36 +192,37 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
     g = std::min(g * 4.0, opt.gamma_max);
   }
   hi = last();
-  if (lo < 0) {
+  // Down by factors of 4 from the lowest feasible trial hi until one fails (lo), or gamma_min
+  // is feasible (false).
+  auto bracket_below = [&] {
+    double g = res.log[hi].gamma;
     while (g > opt.gamma_min) {
       g = std::max(g / 4.0, opt.gamma_min);
-      if (!trial(g)) break;
+      if (!trial(g)) {
+        lo = last();
+        return true;
+      }
       hi = last();
     }
-    if (res.log.back().feasible) return res;  // feasible down to gamma_min
-    lo = last();
+    return false;
+  };
+  if (lo < 0 && !bracket_below()) return res;  // feasible down to gamma_min
+  for (;;) {
+    shrink_bracket(res.log, lo, hi, opt.gamma_tol, trial);
+    if (!res.log[lo].stopped_early) return res;
+    // lo decides the result: decide it for sure. Still infeasible: the bracket stands (the
+    // re-check is logged at the same gamma). Feasible: the early stop misjudged a slow
+    // convergence, so it is switched off and the search goes on below.
+    stop_early = false;
+    if (!trial(res.log[lo].gamma)) return res;
+    hi = last();
+    lo = -1;
+    for (long i = 0; i < hi; ++i)
+      if (!res.log[i].feasible && res.log[i].gamma < res.log[hi].gamma &&
+          (lo < 0 || res.log[i].gamma > res.log[lo].gamma))
+        lo = i;
+    if (lo < 0 && !bracket_below()) return res;
   }
-  // Shrink [lo, hi]. The safeguard: an interpolating step is trusted while either the bracket
-  // halves every two steps or the binding margin halves every step (superlinear convergence
-  // from one side, which the next proposal's inside-the-bracket rule then closes).
-  std::vector<double> widths{res.log[hi].gamma - res.log[lo].gamma};
-  double best = INFINITY;
-  bool bisect = false;
-  for (int k = 0; k < 200; ++k) {
-    const GammaTrial &a = res.log[lo], &b = res.log[hi];
-    if (!(b.gamma - a.gamma > opt.gamma_tol * b.gamma)) break;
-    const GammaProposal p = propose_gamma(res.log, a, b, opt.gamma_tol, bisect);
-    if (trial(p.gamma)) hi = last();
-    else lo = last();
-    const GammaTrial& t = res.log.back();
-    const double f = measures(t, p.binding) ? std::abs(search_margin(t, p.binding)) : INFINITY;
-    widths.push_back(res.log[hi].gamma - res.log[lo].gamma);
-    const size_t w = widths.size();
-    const bool halved = w >= 3 && widths[w - 1] <= 0.5 * widths[w - 3];
-    bisect = p.interpolated && w >= 3 && !halved && !(f <= 0.5 * best);
-    best = std::min(best, f);
-  }
-  return res;
 }
 
 }  // namespace mt

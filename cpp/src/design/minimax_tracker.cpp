@@ -50,9 +50,13 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   try {
     sol = solve_dare_sda(phi, M, Q, dopt);
   } catch (const Error& e) {
+    if (e.code() == ErrorCode::kCancelled) throw;
+    // Either cap can have stopped it; a re-check without the early stop tells them apart.
+    t.stopped_early = e.code() == ErrorCode::kNoConvergence && dopt.stall_doublings > 0;
     return fail(GammaFailure::kMdare, NAN, e.what());
   }
   const Mat& P = sol.X;
+  t.doublings = sol.iterations;
   // The margins the search interpolates (GammaTrial::margins), each > 0 where it holds.
   auto set_margin = [&](GammaFailure c, double m) { t.margins[int(c) - 1] = m; };
   set_margin(GammaFailure::kMdare, 1.0 - sol.closed_loop_radius);

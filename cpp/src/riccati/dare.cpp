@@ -52,6 +52,10 @@ void validate(const DareOptions& opt) {
     throw Error(ErrorCode::kInvalidOption, "tol must be in (0, 1), got " + fmt(opt.tol));
   if (!(opt.residual_tol > 0.0 && opt.residual_tol <= 1.0))
     throw Error(ErrorCode::kInvalidOption, "residual_tol must be in (0, 1], got " + fmt(opt.residual_tol));
+  if (!(opt.stall_doublings >= 0 && opt.stall_doublings <= kMaxDoublings))
+    throw Error(ErrorCode::kInvalidOption, "stall_doublings must be in [0, " +
+                                               std::to_string(kMaxDoublings) + "], got " +
+                                               std::to_string(opt.stall_doublings));
   if (!(opt.breakdown_cond > 1.0) || !std::isfinite(opt.breakdown_cond))
     throw Error(ErrorCode::kInvalidOption,
                 "breakdown_cond must be finite and > 1, got " + fmt(opt.breakdown_cond));
@@ -139,6 +143,8 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
   SdaIteration it(A, G, H);
   double change = INFINITY;
   Mat Hold;
+  const double a0 = A.norm();
+  int high = 0;  // consecutive doublings with ||A_k|| >= ||A_0|| / 2 (DareOptions::stall_doublings)
   for (int k = 0; k < opt.max_iter; ++k) {
     check_cancelled();
     Hold = it.H();
@@ -146,6 +152,13 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
     res.iterations = k + 1;
     change = (it.H() - Hold).norm();
     if (change <= opt.tol * std::max(it.H().norm(), 1e-300) || it.A().norm() == 0.0) break;
+    high = it.A().norm() >= 0.5 * a0 ? high + 1 : 0;
+    if (opt.stall_doublings > 0 && k + 1 >= opt.stall_doublings && high >= kStallWindow)
+      throw Error(ErrorCode::kNoConvergence,
+                  "Riccati doubling stopped early after " + std::to_string(k + 1) +
+                      " doublings: ||A_k|| = " + fmt(it.A().norm()) + " has stayed at or above ||A_0|| / 2 = " +
+                      fmt(0.5 * a0) + " for " + std::to_string(high) +
+                      " doublings (the iterates do not settle); a stabilising solution is unlikely");
   }
   if (!(change <= opt.tol * std::max(it.H().norm(), 1e-300)) && it.A().norm() != 0.0)
     throw Error(ErrorCode::kNoConvergence,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -13,23 +14,59 @@ namespace {
 // A diagonal block of the quasi-triangular factor (1 x 1, or 2 x 2 for a complex pair).
 using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
 
+// y with K y = r for order N <= 4, by Gaussian elimination with complete pivoting (as
+// LAPACK's dlasy2 solves these small Sylvester systems), on the stack: the Stein solves
+// call this once per pair of diagonal blocks, so at n ~ 14 a general dynamic-size LU here
+// was a quarter of a Riccati solve's verification (issue 14). A zero pivot gives Inf/NaN,
+// as the scalar division would.
+void solve_small(double K[4][4], double r[4], int N, double y[4]) {
+  int col[4] = {0, 1, 2, 3};
+  for (int k = 0; k < N; ++k) {
+    int pi = k, pj = k;
+    double best = -1.0;
+    for (int i = k; i < N; ++i)
+      for (int j = k; j < N; ++j)
+        if (std::abs(K[i][j]) > best) best = std::abs(K[i][j]), pi = i, pj = j;
+    if (pi != k) {
+      for (int j = 0; j < N; ++j) std::swap(K[k][j], K[pi][j]);
+      std::swap(r[k], r[pi]);
+    }
+    if (pj != k) {
+      for (int i = 0; i < N; ++i) std::swap(K[i][k], K[i][pj]);
+      std::swap(col[k], col[pj]);
+    }
+    for (int i = k + 1; i < N; ++i) {
+      const double f = K[i][k] / K[k][k];
+      for (int j = k + 1; j < N; ++j) K[i][j] -= f * K[k][j];
+      r[i] -= f * r[k];
+    }
+  }
+  double z[4];
+  for (int k = N - 1; k >= 0; --k) {
+    double t = r[k];
+    for (int j = k + 1; j < N; ++j) t -= K[k][j] * z[j];
+    z[k] = t / K[k][k];
+  }
+  for (int k = 0; k < N; ++k) y[col[k]] = z[k];
+}
+
 // Y with Ma Y Mb - Y = rhs for blocks of order <= 2: vec(Ma Y Mb) = (Mb' kron Ma) vec(Y),
 // a linear system of order <= 4. Its eigenvalues are lambda(Ma) lambda(Mb) - 1 (never 0
 // when solvable()); a singular one gives Inf/NaN, as the scalar division would.
 Small small_stein(const Small& Ma, const Small& Mb, const Small& rhs) {
-  const long p = Ma.rows(), q = Mb.rows();
+  const int p = int(Ma.rows()), q = int(Mb.rows());
   if (p == 1 && q == 1) return Small::Constant(1, 1, rhs(0, 0) / (Ma(0, 0) * Mb(0, 0) - 1.0));
-  using K4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-  using V4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-  K4 K(p * q, p * q);
-  for (long b = 0; b < q; ++b)
-    for (long d = 0; d < q; ++d) K.block(b * p, d * p, p, p) = Mb(d, b) * Ma;
-  K.diagonal().array() -= 1.0;
-  V4 r(p * q);
-  for (long b = 0; b < q; ++b) r.segment(b * p, p) = rhs.col(b);
-  const V4 y = K.fullPivLu().solve(r);
+  double K[4][4], r[4], y[4];
+  for (int b = 0; b < q; ++b)
+    for (int d = 0; d < q; ++d)
+      for (int i = 0; i < p; ++i)
+        for (int j = 0; j < p; ++j) K[b * p + i][d * p + j] = Mb(d, b) * Ma(i, j) - (b * p + i == d * p + j);
+  for (int b = 0; b < q; ++b)
+    for (int i = 0; i < p; ++i) r[b * p + i] = rhs(i, b);
+  solve_small(K, r, p * q, y);
   Small Y(p, q);
-  for (long b = 0; b < q; ++b) Y.col(b) = y.segment(b * p, p);
+  for (int b = 0; b < q; ++b)
+    for (int i = 0; i < p; ++i) Y(i, b) = y[b * p + i];
   return Y;
 }
 

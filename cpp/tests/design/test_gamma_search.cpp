@@ -1,7 +1,7 @@
 // The gamma search (gamma_search.hpp): its proposals (secant, regula falsi, bisection, kept
 // inside the bracket) on made-up trials, and its contract on a real plant: the gamma is
-// feasible, a logged infeasible trial lies within gamma_tol below it, and it needs no more
-// trials than bisection from the same bracket.
+// feasible, a logged infeasible trial lies within gamma_tol below it (decided, not stopped
+// early), and it needs no more trials than bisection from the same bracket.
 #include <cmath>
 
 #include "check.hpp"
@@ -94,7 +94,9 @@ MT_TEST_MAIN {
   int bracketing = 0;
   for (const GammaTrial& t : gs.log) {
     CHECK(t.feasible || t.failed != GammaFailure::kNone);
-    if (!t.feasible && t.gamma < gs.gamma) below = std::max(below, t.gamma);
+    // Only a decided trial bounds the result (one stopped early is re-checked when it would).
+    if (!t.feasible && !t.stopped_early && t.gamma < gs.gamma) below = std::max(below, t.gamma);
+    CHECK(!t.stopped_early || (t.failed == GammaFailure::kMdare && !t.feasible));
     if (first_hi == 0.0) {
       ++bracketing;
       if (t.feasible) first_hi = t.gamma;

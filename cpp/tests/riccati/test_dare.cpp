@@ -99,6 +99,31 @@ MT_TEST_MAIN {
     }
     CHECK(shape && option);
   }
+  // DareOptions::stall_doublings: a doubling whose A_k never falls (a rotation on the unit
+  // circle with G = 0: A_k = A^(2^k) keeps its norm and H_k grows without end) stops at the
+  // threshold, saying so; off (0) it runs on (and X is then refused as not stabilising); a converging solve
+  // (A_k falling from the first doubling) is not stopped even at threshold 1; bad values are
+  // option errors.
+  {
+    Mat A(2, 2);
+    A << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
+    auto message = [&](int stall, const Mat& Am) {
+      mt::DareOptions opt;
+      opt.stall_doublings = stall;
+      try {
+        mt::solve_dare_sda(Am, Mat::Zero(2, 2), Mat::Identity(2, 2), opt);
+      } catch (const mt::Error& e) {
+        return std::string(mt::code_name(e.code())) + ": " + e.what();
+      }
+      return std::string("solved");
+    };
+    const std::string stopped = message(12, A), capped = message(0, A);
+    CHECK(stopped.find("no_convergence: Riccati doubling stopped early after 12 doublings") == 0);
+    CHECK(capped != "solved" && capped.find("stopped early") == std::string::npos);
+    CHECK(message(1, 0.5 * A) == "solved");
+    CHECK(message(-1, A).find("invalid_option: stall_doublings must be in [0, 200], got -1") == 0);
+    CHECK(message(201, A).find("invalid_option") == 0);
+  }
   if (!mt_test::failures()) std::printf("test_riccati: all checks passed\n");
   return mt_test::report();
 }

@@ -35,6 +35,10 @@ struct GammaTrial {
   GammaFailure failed = GammaFailure::kNone;
   double value = 0.0;  ///< the measured value of the failed (or, if feasible, the tightest) condition
   std::string detail;
+  /// The MDARE's doubling was stopped early (DareOptions::stall_doublings) rather than
+  /// decided: the gamma search re-checks such a trial when it bounds the result.
+  bool stopped_early = false;
+  int doublings = 0;  ///< the MDARE's doublings, when it converged
   /// Margin of each condition (index: GammaFailure - 1; > 0 where it holds), NaN where it was
   /// not reached or not measurable. What the search interpolates (gamma_search.hpp):
   /// (1) 1 - rho((I + M P)^-1 phi), (2) lambda_min/|lambda|_max(P) + tol.solution_psd,

@@ -38,7 +38,17 @@ struct DareOptions {
   bool require_stabilizing = true;  ///< also require rho(closed loop) < 1 with a rounding margin
   DareMethod method = DareMethod::kAuto;
   bool estimate_condition = true;   ///< solve_dare: estimate the relative condition number
+  /// Doubling stops early (kNoConvergence, "stopped early") once it has run this many
+  /// doublings and ||A_k||_F has stayed at or above ||A_0||_F / 2 for the last kStallWindow
+  /// (half: a unit-circle mode keeps the norm only up to rounding):
+  /// A_k = (I + G_k X) S^(2^k) falls towards 0 when a stabilising X exists, and it did by
+  /// the ninth doubling in every converging trial measured. 0 (the default): never. A
+  /// heuristic, so only for callers that can re-check the stopped solve (the gamma search).
+  int stall_doublings = 0;
 };
+
+/// Doublings over which ||A_k|| must stay up for DareOptions::stall_doublings to stop.
+constexpr int kStallWindow = 5;
 
 /// Largest accepted DareOptions::max_iter (2^200 Riccati steps is beyond any use).
 constexpr int kMaxDoublings = 200;
