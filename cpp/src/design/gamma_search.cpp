@@ -130,10 +130,13 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   // heuristic, so the trial that bounds the result from below is re-checked without it.
   // The threshold adapts to the problem: kStallDoublings, or more than any converged solve
   // of this search has needed (a slow plant's trials converge slowly, and A_k falls late).
+  // (DesignOptions::gamma_stall_doublings can fix it or switch it off.)
   DesignOptions early = opt, full = opt;
   full.dare.stall_doublings = 0;
-  bool stop_early = true;
+  early.dare.stall_doublings = std::max(0, opt.gamma_stall_doublings);
+  bool stop_early = opt.gamma_stall_doublings >= 0;
   auto converged_in = [&](int doublings) {
+    if (opt.gamma_stall_doublings != 0) return;
     early.dare.stall_doublings =
         std::max(early.dare.stall_doublings, std::max(kStallDoublings, doublings + kStallSlack));
   };

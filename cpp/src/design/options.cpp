@@ -29,6 +29,9 @@ void validate(const DesignOptions& opt) {
   if (!(opt.filter_gain_tol > 0.0 && opt.filter_gain_tol < 1.0))
     bad("filter_gain_tol must be in (0, 1)", opt.filter_gain_tol);
   if (!(opt.tol.circle > 0.0 && opt.tol.circle < 0.5)) bad("tol.circle must be in (0, 0.5)", opt.tol.circle);
+  if (!(opt.gamma_stall_doublings >= -1 && opt.gamma_stall_doublings <= kMaxDoublings))
+    bad("gamma_stall_doublings must be -1 (never), 0 (automatic) or a count up to " +
+            std::to_string(kMaxDoublings), opt.gamma_stall_doublings);
   validate(opt.dare);
 }
 

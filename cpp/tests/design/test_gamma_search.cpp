@@ -3,6 +3,8 @@
 // feasible, a logged infeasible trial lies within gamma_tol below it (decided, not stopped
 // early), and it needs no more trials than bisection from the same bracket.
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "check.hpp"
 #include "plants.hpp"
@@ -110,6 +112,54 @@ MT_TEST_MAIN {
     std::printf("gamma search: %zu trials (bisection from the same bracket: %d)\n",
                 gs.log.size(), bis);
     CHECK(long(gs.log.size()) < bis);
+  }
+  // The early stop changes the work, never the result: switched off (-1), automatic (0), and
+  // from the first doubling on (1, which misjudges converging trials too: the stopped trial
+  // that bounds the result is re-checked and found feasible, and the search goes on below
+  // it), the contract holds and the gammas agree to gamma_tol.
+  {
+    // Sampled 100 times faster, the double integrator's loops are slow (radius ~ 1 - 1e-3):
+    // the converging trials' A_k falls late, as the automatic threshold expects.
+    mt::Plant slow = pl;
+    const double dt = 1e-3;
+    slow.A << 1, dt, 0, 1;
+    slow.B << 0.5 * dt * dt, dt;
+    slow.G = slow.B;
+    mt::DesignOptions given = opt;  // steps 1-4 only (phi, Bd, Q) are needed here
+    given.gamma = 1e3;
+    const mt::Design S = mt::design(slow, w, given);
+    auto contract = [&](int stall, int* rechecked) {
+      mt::DesignOptions o = opt;
+      o.gamma_stall_doublings = stall;
+      const mt::GammaSearchResult r = mt::search_gamma(S.phi, slow.B, S.Bd, S.Q, w.Ru, w.Rd, o);
+      CHECK(mt::evaluate_gamma(S.phi, slow.B, S.Bd, S.Q, w.Ru, w.Rd, r.gamma, opt).feasible);
+      double lo = 0.0;
+      *rechecked = 0;
+      for (const GammaTrial& t : r.log) {
+        if (!t.feasible && !t.stopped_early && t.gamma < r.gamma) lo = std::max(lo, t.gamma);
+        if (!t.stopped_early) continue;
+        for (const GammaTrial& u : r.log)
+          if (&u != &t && u.gamma == t.gamma && u.feasible) ++*rechecked;
+      }
+      CHECK(r.gamma - lo <= o.gamma_tol * r.gamma);
+      return r.gamma;
+    };
+    int never_re = 0, auto_re = 0, eager_re = 0;
+    const double never = contract(-1, &never_re), automatic = contract(0, &auto_re),
+                 eager = contract(1, &eager_re);
+    std::printf("early stop: gamma %.12g (never) %.12g (automatic) %.12g (from doubling 1, %d "
+                "misjudged trials re-checked)\n", never, automatic, eager, eager_re);
+    CHECK(never_re == 0 && std::abs(automatic - never) <= opt.gamma_tol * never);
+    CHECK(eager_re >= 1 && std::abs(eager - never) <= opt.gamma_tol * never);
+    mt::DesignOptions bad = opt;
+    bad.gamma_stall_doublings = -2;
+    bool named = false;
+    try {
+      mt::validate(bad);
+    } catch (const mt::Error& e) {
+      named = std::string(e.what()).find("gamma_stall_doublings must be -1") == 0;
+    }
+    CHECK(named);
   }
   return mt_test::report();
 }

@@ -43,6 +43,11 @@ struct DesignOptions {
   /// ramp feedforward KS2 ~ T (I - T)^-2 blows up (report check
   /// "feedforward_amplification": KS2 against its gamma = inf value).
   double gamma_margin = 1.0;
+  /// The gamma search's early stop of a trial's doubling (DareOptions::stall_doublings):
+  /// 0 automatic (from 12 doublings, or 4 more than the slowest converged solve of the
+  /// search), -1 never, N > 0 from N doublings. A stopped trial that would bound the result
+  /// is re-checked without it, so the result does not depend on this, only the work.
+  int gamma_stall_doublings = 0;
   double filter_gain_tol = 1e-10;  ///< limiting filter gain (marginal = allow)
   Tolerances tol;                  ///< every limit of the checks (tol.circle: the unit circle)
   DareOptions dare;
