@@ -99,6 +99,30 @@ def test_design_with_and_without_openblas_agree(restore_blas):
     assert np.abs(d_eig.Kx - d_ob.Kx).max() <= 1e-4 * scale
 
 
+@needs_openblas
+def test_complex_schur_users_with_and_without_openblas_agree(restore_blas):
+    # zgees serves the H-infinity norm's frequency response and the mode analysis from
+    # MIN_SIZE states on: the same norm and the same named mode with either library.
+    n = 60
+    A, B = _stable(n, 7)
+    C = np.random.default_rng(8).standard_normal((2, n))
+    A[0, :] = 0.0
+    A[0, 0] = 1.0  # a mode at 1 along x0 ...
+    B[0, :] = 0.0  # ... that B does not reach: dlqr names it, whichever kernels run
+    results = {}
+    for library in ("eigen", "auto"):
+        mt.use_blas(library)
+        stable = A.copy()
+        stable[0, 0] = 0.5
+        norm = mt.hinf_norm((stable, B, C, np.zeros((2, 3))), dt=True)
+        with pytest.raises(mt.InputError, match="not stabilisable") as err:
+            mt.dlqr(A, B, np.eye(n), np.eye(3))
+        results[library] = norm, str(err.value)
+    # The level-set iteration stops at rtol = 1e-8; either Schur form is exact to ~1e-14.
+    assert results["eigen"][0] == pytest.approx(results["auto"][0], rel=1e-9)
+    assert results["eigen"][1] == results["auto"][1] and "x0" in results["auto"][1]
+
+
 def test_a_library_that_cannot_serve_is_named_and_changes_nothing(restore_blas):
     before = mt.build_info()["blas"]
     with pytest.raises(mt.InputError, match="/nonexistent/libblas.so"):

@@ -5,6 +5,8 @@
 #include <limits>
 #include <utility>
 
+#include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
 namespace mt {
@@ -17,9 +19,10 @@ FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, c
     Ct_.resize(C.rows(), 0);
     return;
   }
-  Eigen::ComplexSchur<CMat> schur(A.cast<std::complex<double>>());
-  T_ = schur.matrixT();
-  const CMat& U = schur.matrixU();
+  CMat T, U;
+  if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
+    throw Error(ErrorCode::kBreakdown, "frequency response: the complex Schur form of A did not converge");
+  T_ = T;
   Bt_ = U.adjoint() * B.cast<std::complex<double>>();
   Ct_ = C.cast<std::complex<double>>() * U;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <limits>
 
@@ -28,6 +29,10 @@ using DgeconFn = void (*)(const char*, const int*, const double*, const int*, co
 using DgeesFn = void (*)(const char*, const char*, int (*)(const double*, const double*),
                          const int*, double*, const int*, int*, double*, double*, double*,
                          const int*, double*, const int*, int*, int*);
+using Cplx = std::complex<double>;  // Fortran's complex*16 has the same layout
+using ZgeesFn = void (*)(const char*, const char*, int (*)(const Cplx*), const int*, Cplx*,
+                         const int*, int*, Cplx*, Cplx*, const int*, Cplx*, const int*, double*,
+                         int*, int*);
 using SetThreadsFn = void (*)(int);
 using CorenameFn = char* (*)();
 
@@ -39,6 +44,7 @@ struct BlasBackend {
   DgetrsFn dgetrs = nullptr;
   DgeconFn dgecon = nullptr;
   DgeesFn dgees = nullptr;
+  ZgeesFn zgees = nullptr;
   BlasInfo info;
 };
 
@@ -105,6 +111,7 @@ void load_blas(const std::string& path, const std::string& prefix, long min_size
     b->dgetrs = blas_symbol<DgetrsFn>(lib, prefix + "dgetrs_", path);
     b->dgecon = blas_symbol<DgeconFn>(lib, prefix + "dgecon_", path);
     b->dgees = blas_symbol<DgeesFn>(lib, prefix + "dgees_", path);
+    b->zgees = blas_symbol<ZgeesFn>(lib, prefix + "zgees_", path);
   } catch (...) {
     delete b;
     throw;
@@ -136,6 +143,7 @@ void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpo
 }
 
 bool real_schur(const Mat& S, Mat& T, Mat& U) {
+  if (!S.allFinite()) return false;  // as complex_schur
   const BlasBackend* b = blas_backend_for(S.rows());
   if (!b) {
     Eigen::RealSchur<Mat> schur(S);
@@ -156,6 +164,37 @@ bool real_schur(const Mat& S, Mat& T, Mat& U) {
   Eigen::VectorXd work(lwork);
   b->dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
            work.data(), &lwork, nullptr, &info);
+  return info == 0;
+}
+
+bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
+  // NaN or Inf: no Schur form, and LAPACK's QR sweeps would spin to their iteration cap
+  // (measured: 27 s at n = 120).
+  if (!S.allFinite()) return false;
+  const BlasBackend* b = blas_backend_for(S.rows());
+  if (!b) {
+    Eigen::ComplexSchur<Eigen::MatrixXcd> schur(S.cast<Cplx>());
+    if (schur.info() != Eigen::Success) return false;
+    T = schur.matrixT();
+    U = schur.matrixU();
+    return true;
+  }
+  const int n = int(S.rows());
+  T = S.cast<Cplx>();
+  U.resize(n, n);
+  Eigen::VectorXcd w(n);
+  Eigen::VectorXd rwork(n);
+  int sdim = 0, info = 0, lwork = -1;
+  Cplx query = 0.0;
+  b->zgees("V", "N", nullptr, &n, T.data(), &n, &sdim, w.data(), U.data(), &n, &query, &lwork,
+           rwork.data(), nullptr, &info);
+  lwork = std::max(2 * n, int(query.real()));
+  Eigen::VectorXcd work(lwork);
+  b->zgees("V", "N", nullptr, &n, T.data(), &n, &sdim, w.data(), U.data(), &n, work.data(),
+           &lwork, rwork.data(), nullptr, &info);
+  // Deflated subdiagonal entries are zeros in LAPACK's T; cleared so that callers may rely
+  // on an exactly triangular T whichever library made it.
+  T.triangularView<Eigen::StrictlyLower>().setZero();
   return info == 0;
 }
 

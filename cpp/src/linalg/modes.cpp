@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
@@ -41,8 +42,9 @@ std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modul
   // trailing block T22 (k x k). A left eigenvector of A for an eigenvalue of T22 that T11 does
   // not share is U [0; y2] with y2 one of T22's, so the PBH test of each mode is a k x k
   // problem: O(n^3) once instead of an (n + m) x n SVD per eigenvalue.
-  Eigen::ComplexSchur<CMat> schur(A.cast<Cplx>());
-  CMat T = schur.matrixT(), U = schur.matrixU();
+  CMat T, U;
+  if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
+    throw Error(ErrorCode::kBreakdown, "mode analysis: the complex Schur form did not converge");
   const Eigen::VectorXcd ev = T.diagonal();
   const double bn = B.size() ? B.norm() : 0.0;
   Mat Bs = bn > 0 ? Mat(B / bn) : Mat::Zero(n, std::max<long>(B.cols(), 1));

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
@@ -60,11 +62,14 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
   const double s = use_plus ? 1.0 : -1.0;
   Mat W = use_plus ? Mat(plus.solve(Lc - Mc)) : Mat(minus.solve(Lc + Mc));
   // eigenvalue of W: mu = (lambda - s) / (lambda + s); |lambda| < 1 <=> Re mu < 0.
+  if (!W.allFinite())  // the rcond test passed, yet the solve overflowed
+    throw Error(ErrorCode::kBreakdown,
+                "the Cayley-transformed pencil overflowed (reciprocal condition of L " +
+                    std::string(use_plus ? "+" : "-") + " M " + fmt(std::max(rp, rm)) + ")");
 
-  Eigen::ComplexSchur<CMat> schur(W.cast<Cplx>());
-  if (schur.info() != Eigen::Success)
+  CMat T, U;
+  if (!complex_schur(W, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
     throw Error(ErrorCode::kBreakdown, "the Schur form of the Cayley-transformed pencil did not converge");
-  CMat T = schur.matrixT(), U = schur.matrixU();
   const long N = 2 * n;
   std::vector<bool> stable(N);
   for (long k = 0; k < N; ++k) stable[k] = T(k, k).real() < 0.0;

@@ -1,7 +1,8 @@
 // The kernels of blas.hpp without a loaded library (Eigen's; the Python tests run them with
-// scipy-openblas loaded and compare): every transpose case of gemm, the LU, the real Schur
-// form, and load_blas's errors, which must leave the state as it was.
+// scipy-openblas loaded and compare): every transpose case of gemm, the LU, the real and
+// complex Schur forms, and load_blas's errors, which must leave the state as it was.
 #include <cmath>
+#include <complex>
 #include <random>
 #include <string>
 
@@ -62,6 +63,20 @@ MT_TEST_MAIN {
     for (long j = 0; j < 8; ++j)
       for (long i = j + 2; i < 8; ++i) below = std::max(below, std::abs(T(i, j)));
     CHECK(below == 0.0);
+  }
+  // Complex Schur form of a real matrix: S = U T U^H, U unitary, T upper triangular
+  {
+    const Mat S = mt_test::gaussian(9, 9, gen);
+    Eigen::MatrixXcd T, U;
+    CHECK(mt::complex_schur(S, T, U));
+    CHECK((U * T * U.adjoint() - S.cast<std::complex<double>>()).norm() < 1e-12 * S.norm() * 9);
+    CHECK((U.adjoint() * U - Eigen::MatrixXcd::Identity(9, 9)).norm() < 1e-13);
+    CHECK(T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+    // NaN: refused at once (LAPACK's QR sweeps spun on one for 27 s, Eigen's for 3.5 s)
+    Mat bad = S;
+    bad(3, 4) = NAN;
+    Mat Tr, Ur;
+    CHECK(!mt::complex_schur(bad, T, U) && !mt::real_schur(bad, Tr, Ur));
   }
   // load_blas: a missing file and a library without BLAS symbols are named; nothing changes
   {

@@ -54,8 +54,14 @@ void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpo
 /// The real Schur form S = U T U' (U orthogonal, T quasi-triangular with 2 x 2 diagonal
 /// blocks for complex pairs), by LAPACK's dgees (multishift QR) when the BLAS is loaded and
 /// S has at least min_size rows, else Eigen's RealSchur. Returns false when the QR iteration
-/// did not converge. Preconditions: S square and finite.
+/// did not converge or S is not finite. Preconditions: S square.
 bool real_schur(const Mat& S, Mat& T, Mat& U);
+
+/// The complex Schur form S = U T U^H of a real S (U unitary, T upper triangular), by
+/// LAPACK's zgees when the BLAS is loaded and S has at least min_size rows, else Eigen's
+/// ComplexSchur (several times slower at n ~ 60: issue 14). Returns false when the QR
+/// iteration did not converge or S is not finite. Preconditions: S square.
+bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 
 /// An LU factorization with partial pivoting of a square matrix, by LAPACK's dgetrf when
 /// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU.
