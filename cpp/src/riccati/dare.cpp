@@ -145,13 +145,23 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
   Mat Hold;
   const double a0 = A.norm();
   int high = 0;  // consecutive doublings with ||A_k|| >= ||A_0|| / 2 (DareOptions::stall_doublings)
+  bool converged = false;
+  double previous = INFINITY;  // the last doubling's relative change
   for (int k = 0; k < opt.max_iter; ++k) {
     check_cancelled();
     Hold = it.H();
     res.breakdown_condition = std::max(res.breakdown_condition, it.step(opt.breakdown_cond));
     res.iterations = k + 1;
     change = (it.H() - Hold).norm();
-    if (change <= opt.tol * std::max(it.H().norm(), 1e-300) || it.A().norm() == 0.0) break;
+    const double rel = change / std::max(it.H().norm(), 1e-300);
+    converged = rel <= opt.tol || it.A().norm() == 0.0;
+    // In the quadratic phase the changes follow c_{k+1} ~ (c_k / c_{k-1}^2) c_k^2 (MDARE of
+    // the quadrotor: 1e-5, 2e-9, then 3e-17). When that prediction is below tol, the next
+    // doubling would only confirm (one of ~12; the residual check verifies X either way).
+    converged = converged || (std::isfinite(previous) && rel < 1e-6 && rel <= std::pow(previous, 1.5) &&
+                              rel * rel * (rel / (previous * previous)) <= opt.tol);
+    previous = rel;
+    if (converged) break;
     high = it.A().norm() >= 0.5 * a0 ? high + 1 : 0;
     if (opt.stall_doublings > 0 && k + 1 >= opt.stall_doublings && high >= kStallWindow)
       throw Error(ErrorCode::kNoConvergence,
@@ -160,7 +170,7 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
                       fmt(0.5 * a0) + " for " + std::to_string(high) +
                       " doublings (the iterates do not settle); a stabilising solution is unlikely");
   }
-  if (!(change <= opt.tol * std::max(it.H().norm(), 1e-300)) && it.A().norm() != 0.0)
+  if (!converged)
     throw Error(ErrorCode::kNoConvergence,
                 "Riccati doubling did not converge in " + std::to_string(opt.max_iter) +
                     " doublings (last relative change " + fmt(change / it.H().norm()) +
