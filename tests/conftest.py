@@ -23,6 +23,7 @@ def weights(plant):
     return default_weights(plant)
 
 
+@pytest.hookimpl(trylast=True)  # after -k, -m and --deselect have removed what they remove
 def pytest_collection_modifyitems(session, config, items):
     """When the C++ unit tests are selected: start their build now, in the background, and
     run them last (tests/support/cpp_build.py), so that it compiles while the rest runs."""
@@ -38,3 +39,10 @@ def pytest_collection_modifyitems(session, config, items):
             reporter.write_line(f"[C++ tests] building {cpp_build.BUILD} in the background; "
                                 "they run last")
         cpp_build.start()
+
+
+def pytest_unconfigure(config):
+    """A background build that no test waited for (-x, Ctrl-C) ends with the session."""
+    from support import cpp_build
+
+    cpp_build.stop()

@@ -12,6 +12,7 @@ priority (nice), so that the Python tests keep the cores they need.
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import sysconfig
@@ -60,14 +61,20 @@ class Build:
     def __init__(self):
         self.lines = []
         self.returncode = None
+        self._proc = None  # the running command, for stop()
+        self._stopped = False
         self.started = time.monotonic()
         self._done = threading.Event()
         self._thread = threading.Thread(target=self._work, name="cpp-build", daemon=True)
         self._thread.start()
 
     def _stream(self, cmd):
+        if self._stopped:
+            return -1
         with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              env=_env(), preexec_fn=_lower_priority) as proc:  # closes the pipe
+                              env=_env(), preexec_fn=_lower_priority,
+                              start_new_session=True) as proc:  # closes the pipe
+            self._proc = proc
             for line in proc.stdout:
                 self.lines.append(line)
         return proc.returncode
@@ -76,7 +83,7 @@ class Build:
         try:
             self.lines.append(f"configuring {BUILD}\n")
             rc = self._stream(_configure_command())
-            if rc != 0 and (BUILD / "CMakeCache.txt").exists():
+            if rc != 0 and not self._stopped and (BUILD / "CMakeCache.txt").exists():
                 # e.g. a cache from another generator or a removed environment: start afresh
                 shutil.rmtree(BUILD)
                 rc = self._stream(_configure_command())
@@ -103,7 +110,26 @@ class Build:
         return self.returncode, "".join(self.lines)
 
 
+    def stop(self):
+        """Ends the build (the command's whole process group: cmake, ninja, the compilers)
+        if it is still running, and waits for the thread."""
+        self._stopped = True
+        proc = self._proc
+        if proc is not None and proc.poll() is None:
+            try:
+                os.killpg(proc.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        self._done.wait(30)
+
+
 _build = None
+
+
+def stop():
+    """Stop the session's background build, if one was started and is still running."""
+    if _build is not None and not _build._done.is_set():
+        _build.stop()
 
 
 def start():
