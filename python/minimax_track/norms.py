@@ -12,17 +12,7 @@ from . import _core
 from ._convert import as_float, as_matrix, as_vector, core_options
 from ._extras import require
 from .errors import InputError
-
-
-def _resolve_dt(dt, sys_dt):
-    """The sampling time of a system with ``sys_dt`` (True: none) when the caller gave ``dt``
-    (None: keep the system's): a positive finite float, or True for rad/sample."""
-    given = None if dt is None or dt is True else as_float(dt, "dt", positive=True)
-    own = None if sys_dt is True else as_float(sys_dt, "the system's dt", positive=True)
-    if given is not None and own is not None and given != own:
-        raise InputError(f"dt = {given!r} contradicts the system's dt = {own!r}")
-    out = own if own is not None else given
-    return True if out is None else out
+from .statespace_io import resolve_dt
 
 
 def _discrete_statespace(sys, dt):
@@ -32,7 +22,7 @@ def _discrete_statespace(sys, dt):
         if len(sys) != 4:
             raise InputError(f"a system given as a tuple must be (A, B, C, D), got {len(sys)} items")
         A, B, C, D = (as_matrix(M, name) for M, name in zip(sys, "ABCD"))
-        return A, B, C, D, _resolve_dt(dt, True), []
+        return A, B, C, D, resolve_dt(dt, True), []
     if not all(hasattr(sys, k) for k in ("dt", "ninputs", "noutputs")):
         raise InputError("sys must be a control.StateSpace, a control.TransferFunction or a "
                          f"tuple (A, B, C, D), got {type(sys).__name__}")
@@ -43,7 +33,7 @@ def _discrete_statespace(sys, dt):
                          "(dt = 0); discretise it first, e.g. with control.c2d")
     A, B, C, D = (as_matrix(getattr(ss, k), k) for k in "ABCD")
     names = list(getattr(ss, "state_labels", []) or [])
-    return A, B, C, D, _resolve_dt(dt, True if ss.dt in (None, True) else ss.dt), names
+    return A, B, C, D, resolve_dt(dt, True if ss.dt in (None, True) else ss.dt), names
 
 
 def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):

@@ -29,6 +29,40 @@ PLANT_INPUTS = ("u", "d", "w", "v")
 PLANT_OUTPUTS = ("y", "yr")
 
 
+def resolve_dt(dt, sys_dt):
+    """The sampling time to use for a system, from the caller's ``dt`` and the system's own.
+
+    Parameters
+    ----------
+    dt : float, True or None
+        The caller's: a positive sampling time, or None / True for none given.
+    sys_dt : float or True
+        The system's (python-control's convention: True for an unspecified sampling time).
+
+    Returns
+    -------
+    float or True
+        A positive finite sampling time, or True (frequencies in rad/sample).
+
+    Raises
+    ------
+    InputError
+        When either is not a positive finite number, or the two contradict each other.
+
+    Examples
+    --------
+    >>> from minimax_track.statespace_io import resolve_dt
+    >>> resolve_dt(None, 0.01), resolve_dt(0.01, True), resolve_dt(None, True)
+    (0.01, 0.01, True)
+    """
+    given = None if dt is None or dt is True else as_float(dt, "dt", positive=True)
+    own = None if sys_dt is True else as_float(sys_dt, "the system's dt", positive=True)
+    if given is not None and own is not None and given != own:
+        raise InputError(f"dt = {given!r} contradicts the system's dt = {own!r}")
+    out = own if own is not None else given
+    return True if out is None else out
+
+
 def is_statespace(obj):
     """True when ``obj`` has ``A``, ``B``, ``C``, ``D`` and ``dt`` (a ``control.StateSpace``
     or a stand-in). numpy arrays and matrices are not systems."""
@@ -119,8 +153,6 @@ def plant_arguments(sys, G=None, Cr=None, H=None, V=None, dt=None, state_names=N
         When ``sys`` is not a state-space system, ``D`` is not zero, ``G`` is missing, a
         continuous system comes without ``dt``, or ``dt`` contradicts the system's.
     """
-    from .norms import _resolve_dt
-
     A, B, C, D, sys_dt = system_matrices(sys)
     if D.size and np.any(D != 0):
         raise InputError("the plant (1) has no feedthrough from u to y, but the system's D is "
@@ -139,7 +171,7 @@ def plant_arguments(sys, G=None, Cr=None, H=None, V=None, dt=None, state_names=N
         A, BG = _zoh(A, np.hstack([B, G]), dt)
         B, G = BG[:, :B.shape[1]], BG[:, B.shape[1]:]
     else:
-        dt = _resolve_dt(dt, True if sys_dt is None else sys_dt)
+        dt = resolve_dt(dt, True if sys_dt is None else sys_dt)
         dt = None if dt is True else dt
     p, nd = C.shape[0], G.shape[1]
     Cr = C if Cr is None else as_matrix(Cr, "Cr", row=True)
