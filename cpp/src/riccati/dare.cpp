@@ -299,6 +299,8 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
           (res.condition > 0 ? ", equation condition " + fmt(res.condition) : std::string()) + ")";
     return false;
   }
+  res.gain = ev.K;
+  if (stein) res.closed_loop_eigenvalues = stein->eigenvalues();  // stein is of this ev.Ac
   return true;
 }
 

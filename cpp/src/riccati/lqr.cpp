@@ -1,11 +1,18 @@
 #include "minimax_track/riccati/lqr.hpp"
 
+#include <cmath>
 #include <utility>
 
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
 namespace mt {
+
+namespace {
+
+double radius_of(const Eigen::VectorXcd& E) { return E.size() ? E.cwiseAbs().maxCoeff() : 0.0; }
+
+}  // namespace
 
 LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, const Mat& X) {
   LqrResult res;
@@ -23,7 +30,7 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
                 "finite: R + B'XB is singular or the products overflow (max |X_ij| = " +
                     fmt(X.cwiseAbs().maxCoeff()) + ")");
   res.E = Eigen::EigenSolver<Mat>(closed, false).eigenvalues();
-  const double radius = res.E.size() ? res.E.cwiseAbs().maxCoeff() : 0.0;
+  const double radius = radius_of(res.E);
   if (!(radius < 1.0))
     throw Error(ErrorCode::kNotVerified,
                 "the gain of the verified Riccati solution does not stabilise: spectral radius "
@@ -35,7 +42,18 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
 LqrResult dare_and_gain(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
                         const DareOptions& opt) {
   DareResult solved = solve_dare(A, B, Q, R, S, opt);
-  LqrResult res = riccati_gain(A, B, R, S, solved.X);
+  LqrResult res;
+  const Eigen::VectorXcd& E = solved.closed_loop_eigenvalues;
+  if (E.size() == A.rows() && solved.gain.rows() == B.cols() && solved.gain.allFinite() &&
+      radius_of(E) < 1.0) {
+    // The gain whose closed loop the solver verified, and that loop's eigenvalues from the
+    // Schur form it already computed: no second solve, no second eigenvalue problem.
+    res.S = solved.X;
+    res.K = solved.gain;
+    res.E = E;
+  } else {
+    res = riccati_gain(A, B, R, S, solved.X);  // computes and checks them itself, or says why
+  }
   res.dare = std::move(solved);
   return res;
 }

@@ -1,5 +1,6 @@
 // The gain of a Riccati solution (lqr.hpp): riccati_gain checks what it returns, dare_and_gain
 // agrees with dlqr where both apply and solves the indefinite costs that dlqr refuses.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -29,6 +30,19 @@ MT_TEST_MAIN {
     CHECK((W * g.K - B.transpose() * g.S * A).norm() < 1e-13);
     CHECK(g.E.size() == 2 && g.E.cwiseAbs().maxCoeff() < 1.0);
     CHECK(g.dare.residual <= mt::DareOptions().residual_tol);
+    // The gain and eigenvalues come from the solver's own verified closed loop (the condition
+    // estimate factored it): those of riccati_gain on the same X, to rounding (1e-13 again),
+    // eigenvalues matched as complex pairs by sorting on (real, imag).
+    CHECK(g.dare.closed_loop_eigenvalues.size() == 2);
+    const mt::LqrResult r = mt::riccati_gain(A, B, R, Mat(), g.S);
+    CHECK((g.K - r.K).norm() < 1e-13);
+    auto sorted = [](Eigen::VectorXcd e) {
+      std::sort(e.data(), e.data() + e.size(), [](auto a, auto b) {
+        return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag());
+      });
+      return e;
+    };
+    CHECK((sorted(g.E) - sorted(r.E)).norm() < 1e-13);
   }
   // An indefinite cost (Q - N R^-1 N' = -0.15) with a stabilising solution: dlqr refuses it,
   // dare_and_gain solves it (X = -0.15, A - B K = 0).

@@ -69,6 +69,12 @@ struct DareResult {
   std::string method;          ///< "doubling" or "schur"
   int refinement_steps = 0;    ///< Newton steps accepted after the method
   std::string fallback_reason; ///< why the first method was not used ("" when it was)
+  /// solve_dare only: the gain K = (R + B'XB)^-1 (B'XA + S') whose closed loop A - B K was
+  /// verified, and that loop's eigenvalues when its Schur form was computed for the
+  /// certificate or the condition estimate (else empty): lqr.hpp's dare_and_gain returns
+  /// them instead of solving and decomposing again.
+  Mat gain;
+  Eigen::VectorXcd closed_loop_eigenvalues;
 };
 
 /// One doubling sequence, exposed so that callers can stop on their own criterion
