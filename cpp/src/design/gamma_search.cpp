@@ -215,13 +215,14 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
     if (!res.log[lo].stopped_early) return res;
     // lo decides the result: decide it for sure. Still infeasible: the bracket stands (the
     // re-check is logged at the same gamma). Feasible: the early stop misjudged a slow
-    // convergence, so it is switched off and the search goes on below.
+    // convergence, so it is switched off, no stopped trial is trusted any more, and the
+    // search goes on below from the largest decided infeasible trial.
     stop_early = false;
     if (!trial(res.log[lo].gamma)) return res;
     hi = last();
     lo = -1;
     for (long i = 0; i < hi; ++i)
-      if (!res.log[i].feasible && res.log[i].gamma < res.log[hi].gamma &&
+      if (!res.log[i].feasible && !res.log[i].stopped_early && res.log[i].gamma < res.log[hi].gamma &&
           (lo < 0 || res.log[i].gamma > res.log[lo].gamma))
         lo = i;
     if (lo < 0 && !bracket_below()) return res;

@@ -114,9 +114,10 @@ MT_TEST_MAIN {
     CHECK(long(gs.log.size()) < bis);
   }
   // The early stop changes the work, never the result: switched off (-1), automatic (0), and
-  // from the first doubling on (1, which misjudges converging trials too: the stopped trial
-  // that bounds the result is re-checked and found feasible, and the search goes on below
-  // it), the contract holds and the gammas agree to gamma_tol.
+  // from the first doubling on (1, which misjudges converging trials too: the climb to
+  // gamma_max is run again without the stop, the stopped trial that bounds the result is
+  // re-checked and found feasible, and the search goes on below it), the contract holds and
+  // the gammas agree to gamma_tol.
   {
     // Sampled 100 times faster, the double integrator's loops are slow (radius ~ 1 - 1e-3):
     // the converging trials' A_k falls late, as the automatic threshold expects.
@@ -128,7 +129,11 @@ MT_TEST_MAIN {
     mt::DesignOptions given = opt;  // steps 1-4 only (phi, Bd, Q) are needed here
     given.gamma = 1e3;
     const mt::Design S = mt::design(slow, w, given);
+    // restarted: the climb reached gamma_max with stopped trials only and was run again
+    // without the stop (the eager setting misjudges every trial of this slow plant).
+    bool restarted = false;
     auto contract = [&](int stall, int* rechecked) {
+      restarted = false;
       mt::DesignOptions o = opt;
       o.gamma_stall_doublings = stall;
       const mt::GammaSearchResult r = mt::search_gamma(S.phi, slow.B, S.Bd, S.Q, w.Ru, w.Rd, o);
@@ -142,15 +147,27 @@ MT_TEST_MAIN {
           if (&u != &t && u.gamma == t.gamma && u.feasible) ++*rechecked;
       }
       CHECK(r.gamma - lo <= o.gamma_tol * r.gamma);
+      for (const GammaTrial& t : r.log)
+        if (t.gamma >= o.gamma_max && t.stopped_early) restarted = true;
       return r.gamma;
     };
     int never_re = 0, auto_re = 0, eager_re = 0;
-    const double never = contract(-1, &never_re), automatic = contract(0, &auto_re),
-                 eager = contract(1, &eager_re);
+    const double never = contract(-1, &never_re);
+    CHECK(!restarted);
+    const double automatic = contract(0, &auto_re);
+    CHECK(!restarted);
+    const double eager = contract(1, &eager_re);
+    CHECK(restarted);
     std::printf("early stop: gamma %.12g (never) %.12g (automatic) %.12g (from doubling 1, %d "
                 "misjudged trials re-checked)\n", never, automatic, eager, eager_re);
     CHECK(never_re == 0 && std::abs(automatic - never) <= opt.gamma_tol * never);
     CHECK(eager_re >= 1 && std::abs(eager - never) <= opt.gamma_tol * never);
+    // From doubling 11: the trials far from the root settle by then, those near it later. The
+    // climb is not repeated; the bounding trial is re-checked, found feasible, and the search
+    // goes on below the largest decided infeasible trial.
+    int late_re = 0;
+    const double late = contract(11, &late_re);
+    CHECK(!restarted && late_re >= 1 && std::abs(late - never) <= opt.gamma_tol * never);
     mt::DesignOptions bad = opt;
     bad.gamma_stall_doublings = -2;
     bool named = false;
