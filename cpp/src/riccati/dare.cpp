@@ -153,8 +153,8 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
     res.breakdown_condition = std::max(res.breakdown_condition, it.step(opt.breakdown_cond));
     res.iterations = k + 1;
     change = (it.H() - Hold).norm();
-    const double rel = change / std::max(it.H().norm(), 1e-300);
-    converged = rel <= opt.tol || it.A().norm() == 0.0;
+    const double rel = change / std::max(it.H().norm(), 1e-300), an = it.A().norm();
+    converged = rel <= opt.tol || an == 0.0;
     // In the quadratic phase the changes follow c_{k+1} ~ (c_k / c_{k-1}^2) c_k^2 (MDARE of
     // the quadrotor: 1e-5, 2e-9, then 3e-17). When that prediction is below tol, the next
     // doubling would only confirm (one of ~12; the residual check verifies X either way).
@@ -162,11 +162,11 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
                               rel * rel * (rel / (previous * previous)) <= opt.tol);
     previous = rel;
     if (converged) break;
-    high = it.A().norm() >= 0.5 * a0 ? high + 1 : 0;
+    high = an >= 0.5 * a0 ? high + 1 : 0;
     if (opt.stall_doublings > 0 && k + 1 >= opt.stall_doublings && high >= kStallWindow)
       throw Error(ErrorCode::kNoConvergence,
                   "Riccati doubling stopped early after " + std::to_string(k + 1) +
-                      " doublings: ||A_k|| = " + fmt(it.A().norm()) + " has stayed at or above ||A_0|| / 2 = " +
+                      " doublings: ||A_k|| = " + fmt(an) + " has stayed at or above ||A_0|| / 2 = " +
                       fmt(0.5 * a0) + " for " + std::to_string(high) +
                       " doublings (the iterates do not settle); a stabilising solution is unlikely");
   }
