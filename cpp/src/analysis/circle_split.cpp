@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "minimax_track/linalg/balance.hpp"
+#include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
@@ -14,7 +16,6 @@ namespace mt {
 namespace {
 
 using cd = std::complex<double>;
-using CMat = Eigen::MatrixXcd;
 
 // Invariance of a computed subspace, relative to ||A||: the Schur vectors are backward
 // stable (~eps n ||A||), so 1e-8 only fails when the reordering lost the subspace.
@@ -27,8 +28,7 @@ constexpr double kMaxCondition = 1e12;
 // (|lambda| >= bound) == outer: the leading Schur vectors after moving them first, made
 // real (the set is closed under conjugation, so span[Re U1, Im U1] has their number as
 // its dimension).
-Mat invariant_subspace(const Mat& A, const Eigen::ComplexSchur<CMat>& schur, double bound, bool outer) {
-  CMat T = schur.matrixT(), U = schur.matrixU();
+Mat invariant_subspace(const Mat& A, CMat T, CMat U, double bound, bool outer) {
   const long n = A.rows();
   std::vector<bool> selected(n);
   for (long i = 0; i < n; ++i) selected[i] = (std::abs(T(i, i)) >= bound) == outer;
@@ -36,8 +36,7 @@ Mat invariant_subspace(const Mat& A, const Eigen::ComplexSchur<CMat>& schur, dou
   if (k == 0) return Mat(n, 0);
   Mat M(n, 2 * k);
   M << U.leftCols(k).real(), U.leftCols(k).imag();
-  Eigen::JacobiSVD<Mat> svd(M, Eigen::ComputeThinU);
-  Mat Q = svd.matrixU().leftCols(k);
+  Mat Q = svd(M, Eigen::ComputeThinU).U.leftCols(k);
   const double res = (A * Q - Q * (Q.transpose() * A * Q)).stableNorm();
   if (!(res <= kInvariance * std::max(1.0, A.stableNorm())))
     throw Error(ErrorCode::kNotVerified,
@@ -61,11 +60,11 @@ CircleSplit split_at_circle(const Mat& A0, const Mat& B0, const Mat& C0, double 
   s.seen = Eigen::MatrixXi::Zero(p, m);
   Mat Qo(n, 0), Qs = Mat::Identity(n, n);
   if (n > 0) {
-    Eigen::ComplexSchur<CMat> schur(A.cast<cd>());
-    if (schur.info() != Eigen::Success)
+    CMat T, U;
+    if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
       throw Error(ErrorCode::kBreakdown, "split_at_circle: the Schur form failed");
-    Qo = invariant_subspace(A, schur, 1.0 - circle, true);
-    Qs = invariant_subspace(A, schur, 1.0 - circle, false);
+    Qo = invariant_subspace(A, T, U, 1.0 - circle, true);
+    Qs = invariant_subspace(A, T, U, 1.0 - circle, false);
   }
   const long no = Qo.cols();
   Mat S(n, n);
@@ -104,16 +103,16 @@ std::string describe_seen_modes(const CircleSplit& s, long i, long j, double rto
                                 const std::vector<std::string>& names) {
   std::vector<Mode> all, seen;
   if (s.To.rows() == 0) return "";
-  Eigen::EigenSolver<Mat> es(s.To, true);
-  const Eigen::MatrixXcd V = es.eigenvectors();
+  const EigenPairs es = eigen_pairs(s.To, "the outer part");
+  const CMat& V = es.vectors;
   // Left eigenvectors from V^-1 only when the outer part is diagonalisable enough.
-  const Vec sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(V).singularValues();
+  const Vec sv = singular_values(V);
   const bool modal = sv(sv.size() - 1) > 1e-8 * sv(0);
   const Eigen::MatrixXcd W = modal ? Eigen::MatrixXcd(V.inverse()) : Eigen::MatrixXcd();
   const Eigen::VectorXcd b = s.Bo.col(j).cast<cd>();
   const Eigen::RowVectorXcd c = s.Co.row(i).cast<cd>();
   for (long k = 0; k < s.To.rows(); ++k) {
-    const cd lambda = es.eigenvalues()(k);
+    const cd lambda = es.values(k);
     if (lambda.imag() < 0.0) continue;
     const Eigen::VectorXcd x = s.Qo.cast<cd>() * V.col(k);
     const Mode md{lambda, x.cwiseAbs() / x.norm()};

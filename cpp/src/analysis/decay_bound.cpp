@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "minimax_track/analysis/peak_gain.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
@@ -42,9 +43,11 @@ Attempt certify(const Mat& A, double R, double radius) {
   const double eps = std::numeric_limits<double>::epsilon();
   const double err = E.norm() + 16.0 * double(n + 1) * eps *
                                     ((Sa.transpose() * W.cwiseAbs() * Sa).norm() + W.norm());
-  Eigen::SelfAdjointEigenSolver<Mat> es(W, Eigen::EigenvaluesOnly);
-  const double lmin = es.eigenvalues()(0), lmax = es.eigenvalues()(n - 1);
-  if (!(err < 1.0) || es.info() != Eigen::Success || !(lmin > 0.0) || !std::isfinite(lmax)) {
+  // A finite err means a finite W, whose eigenvalues converge.
+  const Vec ev = std::isfinite(err) ? symmetric_eigen(W, false, "the Stein solution W").values
+                                    : Vec::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  const double lmin = ev(0), lmax = ev(n - 1);
+  if (!(err < 1.0) || !(lmin > 0.0) || !std::isfinite(lmax)) {
     a.failure = "its solution W fails the certificate (residual " + fmt(err) +
                 " must be < 1, lambda_min(W) = " + fmt(lmin) + " must be > 0)";
     return a;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -72,10 +73,10 @@ double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
     return std::numeric_limits<double>::infinity();
   }
   if (u || y) {
-    Eigen::JacobiSVD<CMat> svd(G, (u ? Eigen::ComputeThinV : 0) | (y ? Eigen::ComputeThinU : 0));
-    if (u) *u = svd.matrixV().col(0);
-    if (y) *y = svd.matrixU().col(0);
-    return svd.singularValues()(0);
+    const ComplexSvd d = svd(G, (u ? Eigen::ComputeThinV : 0) | (y ? Eigen::ComputeThinU : 0));
+    if (u) *u = d.V.col(0);
+    if (y) *y = d.U.col(0);
+    return d.values(0);
   }
   // Squares below: scaled by the largest entry first, so that |G| near 1e200 or 1e-200
   // neither overflows nor underflows (JacobiSVD above scales itself).
@@ -89,8 +90,8 @@ double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
   // small singular values lose digits by squaring), several times cheaper than a complex SVD.
   const CMat W = Gs.rows() < Gs.cols() ? CMat(Gs.lazyProduct(Gs.adjoint()))
                                         : CMat(Gs.adjoint().lazyProduct(Gs));
-  Eigen::SelfAdjointEigenSolver<CMat> es(W, Eigen::EigenvaluesOnly);
-  return scale * std::sqrt(std::max(0.0, es.eigenvalues()(W.rows() - 1)));
+  const Vec ev = hermitian_eigen(W, false, "the Gram matrix of G(e^jw)").values;
+  return scale * std::sqrt(std::max(0.0, ev(W.rows() - 1)));
 }
 
 void check_system(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {

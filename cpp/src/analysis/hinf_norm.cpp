@@ -7,6 +7,7 @@
 
 #include "minimax_track/analysis/circle_split.hpp"
 #include "minimax_track/linalg/cancel.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/modes.hpp"
 
@@ -164,7 +165,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // lower bound below sigma_max(D) (a peak the start frequencies missed, e.g. e = yr - r with
   // D = -I) therefore starts the iteration just above sigma_max(D).
   const double d_level =
-      D.size() > 0 ? (1.0 + 2.0 * opt.rtol) * Eigen::JacobiSVD<Mat>(D).singularValues()(0) : 0.0;
+      D.size() > 0 ? (1.0 + 2.0 * opt.rtol) * singular_values(D)(0) : 0.0;
   const double floor = std::max(zero_level, d_level);
 
   for (int attempt = 0; attempt < 2; ++attempt) {

@@ -6,6 +6,7 @@
 
 #include "minimax_track/analysis/lti_response.hpp"
 #include "minimax_track/linalg/cancel.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -64,19 +65,16 @@ WorstInput worst_finite_input(const Mat& A, const Mat& B, const Mat& C, const Ma
     beta.push_back(w.norm());
     // The projected matrix is tridiagonal (alpha, beta) up to the reorthogonalisation;
     // eigenvalues only per step (O(k^2)), the Ritz vector once at the end.
-    Eigen::SelfAdjointEigenSolver<Mat> es;
     const Vec diag = Eigen::Map<const Vec>(alpha.data(), k + 1);
     const Vec sub = Eigen::Map<const Vec>(beta.data(), k);
-    es.computeFromTridiagonal(diag, sub, Eigen::EigenvaluesOnly);
-    const double theta = es.eigenvalues()(k);
+    const double theta = tridiagonal_eigen(diag, sub, false, "the Lanczos matrix").values(k);
     history.push_back(theta);
     const double scale = std::max(theta, std::numeric_limits<double>::min());
     const bool settled =
         long(history.size()) > kStallSteps &&
         history.back() - history[history.size() - 1 - kStallSteps] <= opt.tol * scale;
     if (settled || beta.back() <= 1e-14 * scale || k + 1 == size) {
-      es.computeFromTridiagonal(diag, sub, Eigen::ComputeEigenvectors);
-      const Vec s = es.eigenvectors().col(k);
+      const Vec s = tridiagonal_eigen(diag, sub, true, "the Lanczos matrix").vectors.col(k);
       Vec v = Q.leftCols(k + 1) * s;
       if (v.dot(v0) < 0.0) v = -v;  // the eigenvector's sign is arbitrary
       v /= v.norm();

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "minimax_track/analysis/hinf_norm.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 
 namespace mt {
 
@@ -14,10 +15,9 @@ GameChannel game_channel(const Mat& phi, const Mat& B, const Mat& Bd, const Mat&
   Eigen::LLT<Mat> rd(w.Rd);
   g.B = rd.matrixL().solve(Bd.transpose()).transpose();
   // Q2 >= 0 may be singular: its symmetric square root from the eigen-decomposition.
-  Eigen::SelfAdjointEigenSolver<Mat> q2(w.Q2);
-  const Mat Q2h = q2.eigenvectors() *
-                  q2.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
-                  q2.eigenvectors().transpose();
+  const SymmetricEigen q2 = symmetric_eigen(w.Q2, true, "Q2");
+  const Mat Q2h =
+      q2.vectors * q2.values.cwiseMax(0.0).cwiseSqrt().asDiagonal() * q2.vectors.transpose();
   Eigen::LLT<Mat> ru(w.Ru);
   g.C.resize(Cr.rows() + Kx2.rows(), phi.rows());
   g.C << Q2h * Cr, -(ru.matrixU() * Kx2);

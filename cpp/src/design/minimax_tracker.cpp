@@ -7,6 +7,7 @@
 #include "minimax_track/design/result.hpp"
 #include "minimax_track/design/step_error.hpp"
 #include "minimax_track/linalg/cancel.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 namespace mt {
@@ -100,17 +101,16 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
 
 double hessian_min_eig(const Mat& P, const Mat& Bd, const Mat& Rd, double gamma) {
   Mat Hd = gamma * gamma * Rd - Bd.transpose() * P * Bd;
-  Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (Hd + Hd.transpose()), Eigen::EigenvaluesOnly);
-  return es.eigenvalues()(0) / (gamma * gamma * Rd.norm());
+  const Vec ev = symmetric_eigen(0.5 * (Hd + Hd.transpose()), false, "the Hessian").values;
+  return ev(0) / (gamma * gamma * Rd.norm());
 }
 
 double hessian_gamma_sq(const Mat& P, const Mat& Bd, const Mat& Rd) {
   Eigen::LLT<Mat> L(Rd);
   Mat Hb = L.matrixL().solve(Bd.transpose() * P * Bd);
   Hb = L.matrixL().solve(Hb.transpose()).eval();
-  return Eigen::SelfAdjointEigenSolver<Mat>(0.5 * (Hb + Hb.transpose()), Eigen::EigenvaluesOnly)
-      .eigenvalues()
-      .maxCoeff();
+  return symmetric_eigen(0.5 * (Hb + Hb.transpose()), false, "Rd^-1/2 Bd' P Bd Rd^-1/2")
+      .values.maxCoeff();
 }
 
 namespace {

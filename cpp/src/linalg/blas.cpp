@@ -2,8 +2,6 @@
 
 #include <dlfcn.h>
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 namespace mt {
@@ -145,13 +144,7 @@ void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpo
 bool real_schur(const Mat& S, Mat& T, Mat& U) {
   if (!S.allFinite()) return false;  // as complex_schur
   const BlasBackend* b = blas_backend_for(S.rows());
-  if (!b) {
-    Eigen::RealSchur<Mat> schur(S);
-    if (schur.info() != Eigen::Success) return false;
-    T = schur.matrixT();
-    U = schur.matrixU();
-    return true;
-  }
+  if (!b) return eigen_real_schur(S, T, U);
   const int n = int(S.rows());
   T = S;
   U.resize(n, n);
@@ -172,13 +165,7 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
   // (measured: 27 s at n = 120).
   if (!S.allFinite()) return false;
   const BlasBackend* b = blas_backend_for(S.rows());
-  if (!b) {
-    Eigen::ComplexSchur<Eigen::MatrixXcd> schur(S.cast<Cplx>());
-    if (schur.info() != Eigen::Success) return false;
-    T = schur.matrixT();
-    U = schur.matrixU();
-    return true;
-  }
+  if (!b) return eigen_complex_schur(S, T, U);
   const int n = int(S.rows());
   T = S.cast<Cplx>();
   U.resize(n, n);

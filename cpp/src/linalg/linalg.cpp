@@ -3,18 +3,23 @@
 #include <cmath>
 #include <limits>
 
+#include "minimax_track/linalg/decompositions.hpp"
+#include "minimax_track/linalg/error.hpp"
+
 namespace mt {
 
 double spectral_radius(const Mat& A) {
   if (A.size() == 0) return 0.0;
-  Eigen::EigenSolver<Mat> es(A, /*computeEigenvectors=*/false);
-  if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  return es.eigenvalues().cwiseAbs().maxCoeff();
+  try {
+    return eigenvalues(A, "spectral_radius").cwiseAbs().maxCoeff();
+  } catch (const Error&) {
+    return std::numeric_limits<double>::infinity();  // not converged: no stability claim
+  }
 }
 
 Vec singular_values(const Mat& A) {
   if (A.size() == 0) return Vec();
-  return Eigen::JacobiSVD<Mat>(A).singularValues();
+  return svd(A, 0).values;
 }
 
 double condition_number(const Mat& A) {
@@ -42,12 +47,12 @@ int numerical_rank(const Mat& A, double rtol) {
 
 Mat pinv(const Mat& A, double rtol) {
   if (A.size() == 0) return Mat::Zero(A.cols(), A.rows());
-  Eigen::JacobiSVD<Mat> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Vec& s = svd.singularValues();
+  const Svd d = svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Vec& s = d.values;
   Vec sinv = Vec::Zero(s.size());
   for (int i = 0; i < s.size(); ++i)
     if (s(i) > rtol * s(0)) sinv(i) = 1.0 / s(i);
-  return svd.matrixV() * sinv.asDiagonal() * svd.matrixU().transpose();
+  return d.V * sinv.asDiagonal() * d.U.transpose();
 }
 
 double asymmetry(const Mat& A) {
@@ -59,8 +64,7 @@ double asymmetry(const Mat& A) {
 double min_eig_relative(const Mat& A) {
   if (A.size() == 0) return 0.0;
   Mat S = 0.5 * (A + A.transpose());
-  Eigen::SelfAdjointEigenSolver<Mat> es(S, Eigen::EigenvaluesOnly);
-  const Vec& ev = es.eigenvalues();
+  const Vec ev = symmetric_eigen(S, false, "min_eig_relative").values;
   double scale = ev.cwiseAbs().maxCoeff();
   if (scale == 0.0) return 0.0;
   return ev(0) / scale;

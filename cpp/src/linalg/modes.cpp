@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
@@ -33,7 +34,6 @@ std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
 }  // namespace
 
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus, double rtol) {
-  using CMat = Eigen::MatrixXcd;
   using Cplx = std::complex<double>;
   const long n = A.rows();
   std::vector<Mode> modes;
@@ -78,14 +78,14 @@ std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modul
     // y^H [mu I - T22, B2] = 0  <=>  [(mu I - T22)^H; B2^H] y = 0
     CMat M(k + B2.cols(), k);
     M << (mu * CMat::Identity(k, k) - T22).adjoint(), B2.adjoint();
-    Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
-    const auto& s = svd.singularValues();
+    const ComplexSvd d = svd(M, Eigen::ComputeFullV);
+    const Vec& s = d.values;
     std::vector<long> null;
     for (long j = 0; j < k; ++j)
       if ((j < s.size() ? s(j) : 0.0) <= tol) null.push_back(j);
     if (null.empty()) continue;
     CMat W(n, long(null.size()));
-    for (size_t j = 0; j < null.size(); ++j) W.col(long(j)) = U2 * svd.matrixV().col(null[j]);
+    for (size_t j = 0; j < null.size(); ++j) W.col(long(j)) = U2 * d.V.col(null[j]);
     for (const Vec& d : canonical_directions(W)) modes.push_back({mu, d});
   }
   return modes;

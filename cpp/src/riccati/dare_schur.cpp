@@ -14,7 +14,6 @@ namespace mt {
 namespace {
 
 using Cplx = std::complex<double>;
-using CMat = Eigen::MatrixXcd;
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "minimax_track/linalg/cancel.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/validate.hpp"
@@ -84,7 +85,7 @@ KalmanResult dlqe(const Mat& A, const Mat& G, const Mat& C, const Mat& QN, const
   res.P = d.X;
   res.Lf = filter_gain(res.P, C, RN);
   res.L = A * res.Lf;
-  res.E = Eigen::EigenSolver<Mat>(A - res.L * C, false).eigenvalues();
+  res.E = eigenvalues(A - res.L * C, "A - L C");
   res.iterations = d.iterations;
   res.residual = d.residual;
   res.dare = d;
@@ -129,7 +130,7 @@ KalmanResult dlqe_limiting(const Mat& A, const Mat& Qp, const Mat& C, const Mat&
   double pres = dare_residual(A.transpose(), CtRinvC, Qp, res.P);
   res.limiting = !(pres <= opt.residual_tol);
   res.L = A * res.Lf;
-  res.E = Eigen::EigenSolver<Mat>(A - res.L * C, false).eigenvalues();
+  res.E = eigenvalues(A - res.L * C, "A - L C");
   return res;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -29,7 +30,7 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
                 "the gain (R + B'XB)^-1 (B'XA + S') of the verified Riccati solution is not "
                 "finite: R + B'XB is singular or the products overflow (max |X_ij| = " +
                     fmt(X.cwiseAbs().maxCoeff()) + ")");
-  res.E = Eigen::EigenSolver<Mat>(closed, false).eigenvalues();
+  res.E = eigenvalues(closed, "A - B K");
   const double radius = radius_of(res.E);
   if (!(radius < 1.0))
     throw Error(ErrorCode::kNotVerified,

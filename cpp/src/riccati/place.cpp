@@ -18,6 +18,7 @@
 
 #include <algorithm>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/validate.hpp"
 #include "minimax_track/riccati/place_detail.hpp"
 
@@ -107,7 +108,7 @@ double eigenvector_condition(const std::vector<Column>& cols, const Mat& Xr) {
     }
   }
   {
-    Vec s = Eigen::JacobiSVD<CMat>(X).singularValues();
+    Vec s = singular_values(X);
     condition = s(n - 1) > 0 ? s(0) / s(n - 1) : std::numeric_limits<double>::infinity();
   }
   if (!(condition * kEps < 1e-2))
@@ -129,10 +130,7 @@ void verify_placement(const Mat& A, const Mat& B, const Mat& Xr, const Mat& D,
   const long n = A.rows();
   const CVec& p = res.poles;
   const Mat Acl = A - B * res.K;
-  Eigen::EigenSolver<Mat> es(Acl, false);
-  if (es.info() != Eigen::Success)
-    throw Error(ErrorCode::kNoConvergence, "eigenvalues of A - B K did not converge");
-  const CVec mu = es.eigenvalues();
+  const CVec mu = eigenvalues(Acl, "A - B K");
   std::vector<bool> used_p(n, false), used_mu(n, false);
   res.eigenvalues = CVec::Zero(n);
   for (long step = 0; step < n; ++step) {

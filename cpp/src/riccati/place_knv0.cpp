@@ -3,6 +3,7 @@
 // the others (see place.cpp for the method).
 #include <algorithm>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/riccati/place_detail.hpp"
 
 namespace mt {
@@ -14,12 +15,12 @@ namespace {
 template <class MatT>
 MatT null_space(const MatT& M, long n, double tol_abs) {
   if (M.rows() == 0) return MatT::Identity(n, n);
-  Eigen::JacobiSVD<MatT> svd(M, Eigen::ComputeFullV);
-  const Vec& s = svd.singularValues();
+  const auto d = svd(M, Eigen::ComputeFullV);
+  const Vec& s = d.values;
   long r = 0;
   for (long i = 0; i < s.size(); ++i)
     if (s(i) > tol_abs) ++r;
-  return svd.matrixV().rightCols(n - r);
+  return d.V.rightCols(n - r);
 }
 
 // Orthonormal basis (n x k) of the complement of X_r without columns j .. j+k-1.
@@ -64,12 +65,11 @@ int knv0_sweeps(std::vector<Column>& cols, Mat& Xr, const PlaceOptions& opt,
         CVec a = c.Nc.adjoint() * u;
         CVec b = c.Nc.adjoint() * u.conjugate();
         CMat H = a * a.adjoint() - b * b.adjoint();
-        Eigen::SelfAdjointEigenSolver<CMat> es(H);
-        if (es.info() != Eigen::Success) continue;
-        const Vec& ev = es.eigenvalues();
+        const HermitianEigen es = hermitian_eigen(H, true, "the KNV0 pair update");
+        const Vec& ev = es.values;
         long k = std::abs(ev(0)) >= std::abs(ev(ev.size() - 1)) ? 0 : ev.size() - 1;
         if (std::abs(ev(k)) <= tiny) continue;
-        CVec x = c.Nc * es.eigenvectors().col(k);
+        CVec x = c.Nc * es.vectors.col(k);
         x /= x.norm();
         Xr.col(c.j) = x.real();
         Xr.col(c.j + 1) = x.imag();

@@ -2,6 +2,7 @@
 // multiplicity, and the eigenvalues of A that no feedback moves (controllability staircase).
 #include <algorithm>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/riccati/place_detail.hpp"
 
 namespace mt {
@@ -19,13 +20,13 @@ CVec uncontrollable_eigenvalues(const Mat& A, const Mat& B, double rank_tol, lon
   long rem = A.rows();
   *nc = 0;
   while (rem > 0) {
-    Eigen::JacobiSVD<Mat> svd(Bk, Eigen::ComputeFullU);
-    const Vec& s = svd.singularValues();
+    const Svd d = svd(Bk, Eigen::ComputeFullU);
+    const Vec& s = d.values;
     long r = 0;
     for (long i = 0; i < s.size(); ++i)
       if (s(i) > tol) ++r;
     if (r == 0) break;
-    const Mat& U = svd.matrixU();
+    const Mat& U = d.U;
     W = U.transpose() * W * U;
     rem -= r;
     *nc += r;
@@ -36,12 +37,7 @@ CVec uncontrollable_eigenvalues(const Mat& A, const Mat& B, double rank_tol, lon
     tol = tolA;
   }
   if (rem == 0) return CVec();
-  Eigen::EigenSolver<Mat> es(W, false);
-  if (es.info() != Eigen::Success)
-    throw Error(ErrorCode::kNoConvergence,
-                "eigenvalues of the uncontrollable block (size " + std::to_string(rem) +
-                    ") did not converge");
-  return es.eigenvalues();
+  return eigenvalues(W, "the uncontrollable block");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -101,9 +102,9 @@ Noise Noise::gaussian(const Mat& covariance) {
   Noise nz;
   nz.kind = Kind::kGaussian;
   nz.dim = covariance.rows();
-  Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (covariance + covariance.transpose()));
-  const Vec lam = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  nz.factor = es.eigenvectors() * lam.asDiagonal();
+  const SymmetricEigen es =
+      symmetric_eigen(0.5 * (covariance + covariance.transpose()), true, "noise covariance");
+  nz.factor = es.vectors * es.values.cwiseMax(0.0).cwiseSqrt().asDiagonal();
   return nz;
 }
 

@@ -27,7 +27,7 @@ double dense_gain(const Mat& A, const Mat& B, const Mat& C, const Mat& D, long N
     const Mat y = mt::lti_response(A, B, C, D, u).transpose();
     L.col(j) = Eigen::Map<const mt::Vec>(y.data(), y.size());
   }
-  return Eigen::JacobiSVD<Mat>(L).singularValues()(0);
+  return mt::singular_values(L)(0);
 }
 
 mt::ErrorCode code_of(const Mat& A, const Mat& B, const Mat& C, const Mat& D, const Mat& s,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "check.hpp"
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
@@ -67,8 +68,8 @@ MT_TEST_MAIN {
     CHECK(mt::unreachable_modes(A6, Mat::Zero(6, 1), 0.9).size() == 3);
 
     // The reordering keeps A = U T U^H, T upper triangular, and puts the selection last.
-    Eigen::ComplexSchur<Eigen::MatrixXcd> schur(A6.cast<std::complex<double>>());
-    Eigen::MatrixXcd T = schur.matrixT(), U = schur.matrixU();
+    Eigen::MatrixXcd T, U;
+    CHECK(mt::complex_schur(A6, T, U));
     std::vector<bool> sel(6, false);
     for (long i = 0; i < 6; ++i) sel[i] = std::abs(T(i, i)) < 0.5;  // the mode 0.3
     CHECK(mt::schur_move_to_end(T, U, sel) == 1);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "check.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/riccati/kalman.hpp"
 
 using mt::Mat;
@@ -46,7 +47,7 @@ MT_TEST_MAIN {
                     G * QN * G.transpose();
     // Relative residual of a backward-stable solve of a well-conditioned 2 x 2 equation.
     CHECK((rhs - P).norm() <= 1e-12 * P.norm());
-    CHECK(Eigen::SelfAdjointEigenSolver<Mat>(P).eigenvalues().minCoeff() > 0.0);
+    CHECK(mt::symmetric_eigen(P, false, "P").values.minCoeff() > 0.0);
     CHECK((kf.L - A * kf.Lf).norm() <= 1e-14 * kf.L.norm());  // the two gains' relation
     CHECK(mt::spectral_radius(A - kf.L * C) < 1.0);
     CHECK(kf.residual <= mt::DareOptions().residual_tol);  // what the solver promises

@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/place.hpp"
 
@@ -20,7 +21,7 @@ using CVec = Eigen::VectorXcd;
 // Largest distance from a requested pole to its eigenvalue of Acl (greedy nearest),
 // computed independently of the library's own matching.
 static double mismatch(const Mat& Acl, const CVec& poles) {
-  CVec mu = Eigen::EigenSolver<Mat>(Acl, false).eigenvalues();
+  CVec mu = mt::eigenvalues(Acl, "Acl");
   std::vector<bool> used(mu.size(), false);
   double worst = 0.0;
   for (long i = 0; i < poles.size(); ++i) {
@@ -111,8 +112,8 @@ MT_TEST_MAIN {
     Mat K = mt::place(A, B, p);
     CHECK(mismatch(A - B * K, p) < 1e-10);
     // Semisimple: rank(A - B K - 0.5 I) = n - 2.
-    Eigen::JacobiSVD<Mat> svd(A - B * K - 0.5 * Mat::Identity(4, 4));
-    CHECK(svd.singularValues()(2) < 1e-10 && svd.singularValues()(1) > 1e-3);
+    const mt::Vec s = mt::singular_values(Mat(A - B * K - 0.5 * Mat::Identity(4, 4)));
+    CHECK(s(2) < 1e-10 && s(1) > 1e-3);
   }
 
   // Preconditions.

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "check.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
 using mt::Mat;
@@ -53,7 +54,7 @@ void check_case(const Mat& S, unsigned seed) {
   // The spectrum, against Eigen's eigensolver (well-separated random eigenvalues; 1e-10
   // is far above their rounding and far below their spacing).
   const Eigen::VectorXcd a = sorted(stein.eigenvalues());
-  const Eigen::VectorXcd b = sorted(Eigen::EigenSolver<Mat>(S, false).eigenvalues());
+  const Eigen::VectorXcd b = sorted(mt::eigenvalues(S, "S"));
   CHECK((a - b).norm() <= 1e-10 * std::max(1.0, b.norm()));
 }
 
@@ -63,7 +64,7 @@ MT_TEST_MAIN {
   // Random non-normal matrices (complex pairs and real eigenvalues mixed), scaled stable.
   for (long n : {1L, 2L, 3L, 7L, 20L, 60L}) {
     Mat S = random_matrix(n, unsigned(n));
-    const double rho = Eigen::EigenSolver<Mat>(S, false).eigenvalues().cwiseAbs().maxCoeff();
+    const double rho = mt::eigenvalues(S, "S").cwiseAbs().maxCoeff();
     S *= 0.9 / rho;
     check_case(S, unsigned(n));
   }

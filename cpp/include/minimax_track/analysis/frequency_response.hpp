@@ -10,9 +10,6 @@
 
 namespace mt {
 
-using CMat = Eigen::MatrixXcd;
-using CVec = Eigen::VectorXcd;
-
 class FrequencyResponse {
  public:
   /// Preconditions: A n x n, B n x m, C p x n, D p x m, all finite (checked by callers).

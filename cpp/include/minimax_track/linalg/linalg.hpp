@@ -7,11 +7,13 @@ namespace mt {
 
 using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
+using CMat = Eigen::MatrixXcd;
+using CVec = Eigen::VectorXcd;
 
 /// Spectral radius max |eig(A)|. A must be square.
 double spectral_radius(const Mat& A);
 
-/// Singular values, largest first.
+/// Singular values, largest first (decompositions.hpp has the complex ones and the vectors).
 Vec singular_values(const Mat& A);
 
 /// 2-norm condition number sigma_max / sigma_min (Inf when singular or empty).

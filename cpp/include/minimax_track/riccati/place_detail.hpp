@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/place.hpp"
 
@@ -15,8 +16,6 @@ namespace mt {
 namespace place_detail {
 
 using cd = std::complex<double>;
-using CMat = Eigen::MatrixXcd;
-using CVec = Eigen::VectorXcd;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Relative tolerance for "the same pole" and "the conjugate partner": it absorbs the
@@ -30,7 +29,7 @@ inline std::string fmtc(cd z) {
 
 inline double norm2(const Mat& M) {
   if (M.size() == 0) return 0.0;
-  return Eigen::JacobiSVD<Mat>(M).singularValues()(0);
+  return singular_values(M)(0);
 }
 
 inline bool lex_less(cd a, cd b) {

@@ -1,0 +1,104 @@
+// The decompositions behind plain functions (linalg/decompositions.hpp): each result checked
+// by its defining identity, and a failed iteration reported as kNoConvergence by name.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "check.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
+#include "support.hpp"
+
+using mt::CMat;
+using mt::Mat;
+using mt::Vec;
+
+namespace {
+
+// Identities of backward-stable decompositions of O(1) matrices of size <= 9: their
+// residuals are a few n eps ||A||, far below 1e-12.
+constexpr double kTol = 1e-12;
+
+bool ascending(const Vec& v) {
+  for (long i = 1; i < v.size(); ++i)
+    if (v(i) < v(i - 1)) return false;
+  return true;
+}
+
+}  // namespace
+
+MT_TEST_MAIN {
+  std::mt19937 gen(7);
+  const Mat A = mt_test::gaussian(7, 7, gen);
+
+  // Eigenvalues and eigenvectors: A V = V diag(values), unit columns, the same values.
+  const mt::EigenPairs ep = mt::eigen_pairs(A, "A");
+  const CMat Ac = A.cast<std::complex<double>>();
+  CHECK((Ac * ep.vectors - ep.vectors * ep.values.asDiagonal()).norm() <= kTol * A.norm());
+  for (long j = 0; j < 7; ++j) CHECK(std::abs(ep.vectors.col(j).norm() - 1.0) <= kTol);
+  CHECK((mt::eigenvalues(A, "A") - ep.values).norm() == 0.0);  // the same iteration
+  CHECK(std::abs(mt::spectral_radius(A) - ep.values.cwiseAbs().maxCoeff()) == 0.0);
+
+  // Symmetric and Hermitian: ascending, orthonormal vectors, S = V diag V'.
+  const Mat S = A + A.transpose();
+  const mt::SymmetricEigen se = mt::symmetric_eigen(S, true, "S");
+  CHECK(ascending(se.values));
+  CHECK((se.vectors * se.values.asDiagonal() * se.vectors.transpose() - S).norm() <=
+        kTol * S.norm());
+  CHECK((se.vectors.transpose() * se.vectors - Mat::Identity(7, 7)).norm() <= kTol);
+  CHECK(mt::symmetric_eigen(S, false, "S").vectors.size() == 0);  // values only
+  const CMat H = Ac * Ac.adjoint() + CMat(Ac * std::complex<double>(0, 1)) -
+                 CMat(Ac.adjoint() * std::complex<double>(0, 1));
+  const mt::HermitianEigen he = mt::hermitian_eigen(H, true, "H");
+  CHECK(ascending(he.values));
+  CHECK((he.vectors * he.values.asDiagonal() * he.vectors.adjoint() - H).norm() <=
+        kTol * H.norm());
+
+  // Tridiagonal: the same spectrum as the dense tridiagonal matrix.
+  const Vec diag = Vec::LinSpaced(6, -1.0, 2.0), sub = Vec::Constant(5, 0.5);
+  Mat Tri = diag.asDiagonal();
+  for (long i = 0; i < 5; ++i) Tri(i + 1, i) = Tri(i, i + 1) = sub(i);
+  const mt::SymmetricEigen te = mt::tridiagonal_eigen(diag, sub, true, "T");
+  CHECK((te.values - mt::symmetric_eigen(Tri, false, "T").values).norm() <= kTol);
+  CHECK((Tri * te.vectors - te.vectors * te.values.asDiagonal()).norm() <= kTol);
+
+  // SVD: A = U diag V^T, descending; thin and full shapes as asked, nothing else computed.
+  const Mat W = mt_test::gaussian(5, 3, gen);
+  const mt::Svd thin = mt::svd(W, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  CHECK(thin.U.rows() == 5 && thin.U.cols() == 3 && thin.V.rows() == 3);
+  CHECK((thin.U * thin.values.asDiagonal() * thin.V.transpose() - W).norm() <= kTol * W.norm());
+  CHECK(thin.values(0) >= thin.values(1) && thin.values(1) >= thin.values(2));
+  const mt::Svd full = mt::svd(W, Eigen::ComputeFullU);
+  CHECK(full.U.rows() == 5 && full.U.cols() == 5 && full.V.size() == 0);
+  CHECK((full.values - mt::singular_values(W)).norm() == 0.0);
+  const CMat Wc = W.cast<std::complex<double>>() * std::complex<double>(0.6, 0.8);  // |z| = 1
+  const mt::ComplexSvd cs = mt::svd(Wc, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  CHECK((cs.U * cs.values.asDiagonal() * cs.V.adjoint() - Wc).norm() <= kTol * W.norm());
+  CHECK((mt::singular_values(Wc) - thin.values).norm() <= kTol * W.norm());  // a unit scalar
+
+  // Schur forms (the fallbacks of blas.hpp's): S = U T U^T, T quasi-triangular / triangular.
+  Mat T, U;
+  CHECK(mt::eigen_real_schur(A, T, U));
+  CHECK((U * T * U.transpose() - A).norm() <= kTol * A.norm());
+  double below = 0.0;  // quasi-triangular: nothing below the first subdiagonal
+  for (long j = 0; j < 7; ++j)
+    for (long i = j + 2; i < 7; ++i) below = std::max(below, std::abs(T(i, j)));
+  CHECK(below == 0.0);
+  CMat Tc, Uc;
+  CHECK(mt::eigen_complex_schur(A, Tc, Uc));
+  CHECK((Uc * Tc * Uc.adjoint() - Ac).norm() <= kTol * A.norm());
+
+  // NaN: the QR iterations stop at their cap and say so, naming the matrix and its size.
+  Mat bad = A;
+  bad(2, 3) = std::numeric_limits<double>::quiet_NaN();
+  mt::ErrorCode code{};
+  std::string msg = mt_test::error_of([&] { mt::eigenvalues(bad, "A - B K"); }, &code);
+  CHECK(code == mt::ErrorCode::kNoConvergence);
+  CHECK(msg.find("A - B K") != std::string::npos && msg.find("size 7") != std::string::npos);
+  code = {};
+  msg = mt_test::error_of([&] { mt::symmetric_eigen(bad + bad.transpose(), false, "Q2"); },
+                          &code);
+  CHECK(code == mt::ErrorCode::kNoConvergence && msg.find("Q2") != std::string::npos);
+  CHECK(std::isinf(mt::spectral_radius(bad)));  // no claim of stability
+  return mt_test::report();
+}
