@@ -162,7 +162,7 @@ if(MT_BUILD_TESTS)
     add_test(NAME ${name} COMMAND ${runner} ${name})
   endforeach()
   list(LENGTH shared_tests n_shared)
-  math(EXPR batch "(${n_shared} + 1) / 2")
+  math(EXPR batch "(${n_shared} + 2) / 2")  # runner.cpp and the tests in two halves
   add_executable(mt_cpp_tests ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/runner.cpp ${shared_tests})
   target_include_directories(mt_cpp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
   target_link_libraries(mt_cpp_tests PRIVATE minimax_track_core)

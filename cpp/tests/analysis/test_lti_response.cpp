@@ -47,7 +47,7 @@ MT_TEST_MAIN {
   std::mt19937 gen(3);
   const long n = 5, m = 2, p = 3, N = 40;
   Mat A = gaussian(n, n, gen);
-  A *= 0.95 / A.eigenvalues().cwiseAbs().maxCoeff();
+  A *= 0.95 / mt::spectral_radius(A);
   const Mat B = gaussian(n, m, gen), C = gaussian(p, n, gen), D = gaussian(p, m, gen);
   const Mat u = gaussian(N, m, gen), y = gaussian(N, p, gen);
   const Mat L = toeplitz(A, B, C, D, N);

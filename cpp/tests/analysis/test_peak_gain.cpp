@@ -8,6 +8,7 @@
 #include "check.hpp"
 #include "support.hpp"
 #include "minimax_track/analysis/peak_gain.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
@@ -57,7 +58,7 @@ MT_TEST_MAIN {
     std::mt19937 gen(3);
     Mat J(2, 2);
     J << 0.9, 5.0, 0.0, 0.9;
-    const Mat Q = Eigen::HouseholderQR<Mat>(mt_test::gaussian(4, 4, gen)).householderQ();
+    const Mat Q = mt::svd(mt_test::gaussian(4, 4, gen), Eigen::ComputeFullU).U;  // orthogonal
     const Mat normal = Q * Eigen::Vector4d(0.9, -0.5, 0.3, 0.0).asDiagonal() * Q.transpose();
     for (const Mat& A : {J, random_stable(6, gen, 0.9), normal}) {
       const double rho = mt::spectral_radius(A);

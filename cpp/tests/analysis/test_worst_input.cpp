@@ -46,7 +46,7 @@ MT_TEST_MAIN {
   std::mt19937 gen(5);
   const long n = 6, m = 2, p = 3;
   Mat A = gaussian(n, n, gen);
-  A *= 0.9 / A.eigenvalues().cwiseAbs().maxCoeff();
+  A *= 0.9 / mt::spectral_radius(A);
   const Mat B = gaussian(n, m, gen), C = gaussian(p, n, gen), D = Mat::Zero(p, m);
   const double hinf = mt::hinf_norm(A, B, C, D).norm;
 

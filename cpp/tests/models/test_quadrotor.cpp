@@ -7,10 +7,9 @@
 #include <cstdlib>
 #include <string>
 
-#include <Eigen/Eigenvalues>
-
 #include "asan.hpp"
 #include "check.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/models/quadrotor.hpp"
 
@@ -65,7 +64,7 @@ MT_TEST_MAIN {
   // Jordan blocks of size up to 3 (u <- theta <- Q), whose computed eigenvalues may move by
   // ~(eps ||A||)^(1/3) ~ 1e-5; 1e-4 allows that and nothing else.
   const mt::QuadrotorJacobian J = mt::quadrotor_linearize_hover(p);
-  const Eigen::VectorXcd ev = J.Ac.eigenvalues();
+  const Eigen::VectorXcd ev = mt::eigenvalues(J.Ac, "Ac");
   int at20 = 0, at0 = 0;
   for (int i = 0; i < 14; ++i) {
     if (std::abs(ev(i) + 20.0) < 1e-4) ++at20;

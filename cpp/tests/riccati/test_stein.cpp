@@ -74,7 +74,7 @@ MT_TEST_MAIN {
     D.block(0, 0, 2, 2) << 0.0, 0.8, -0.8, 0.0;
     D.block(2, 2, 2, 2) << 0.95 * std::cos(0.3), 0.95 * std::sin(0.3), -0.95 * std::sin(0.3), 0.95 * std::cos(0.3);
     D(0, 3) = 2.0;
-    const Mat Qo = Eigen::HouseholderQR<Mat>(random_matrix(4, 9)).householderQ();
+    const Mat Qo = mt::svd(random_matrix(4, 9), Eigen::ComputeFullU).U;  // orthogonal
     check_case(Qo * D * Qo.transpose(), 9);
   }
   // A pair of complex eigenvalues with conj(l_i) l_j = 1 is singular: refused, or flagged.
