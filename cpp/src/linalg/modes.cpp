@@ -33,7 +33,27 @@ std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
 
 }  // namespace
 
+SchurForm schur_form(const Mat& A) {
+  SchurForm s;
+  if (!complex_schur(A, s.T, s.U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
+    throw Error(ErrorCode::kBreakdown, "mode analysis: the complex Schur form did not converge");
+  return s;
+}
+
+SchurForm transposed(const SchurForm& s) {
+  SchurForm t;
+  t.T = s.T.transpose().reverse();  // (J T' J)_ij = T_{n-1-j, n-1-i}
+  t.U = s.U.conjugate().rowwise().reverse();
+  return t;
+}
+
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus, double rtol) {
+  if (A.rows() == 0) return {};
+  return unreachable_modes(A, schur_form(A), B, min_modulus, rtol);
+}
+
+std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const Mat& B,
+                                    double min_modulus, double rtol) {
   using Cplx = std::complex<double>;
   const long n = A.rows();
   std::vector<Mode> modes;
@@ -42,9 +62,7 @@ std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modul
   // trailing block T22 (k x k). A left eigenvector of A for an eigenvalue of T22 that T11 does
   // not share is U [0; y2] with y2 one of T22's, so the PBH test of each mode is a k x k
   // problem: O(n^3) once instead of an (n + m) x n SVD per eigenvalue.
-  CMat T, U;
-  if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
-    throw Error(ErrorCode::kBreakdown, "mode analysis: the complex Schur form did not converge");
+  CMat T = schur.T, U = schur.U;
   const Eigen::VectorXcd ev = T.diagonal();
   const double bn = B.size() ? B.norm() : 0.0;
   Mat Bs = bn > 0 ? Mat(B / bn) : Mat::Zero(n, std::max<long>(B.cols(), 1));

@@ -16,12 +16,15 @@ namespace {
 std::string diagnose_modes(const Mat& A, const Mat& B, const Mat& Q, double circle) {
   const Tolerances tol;
   std::string out;
-  auto unstab = unreachable_modes(A, B, 1.0 - circle, tol.mode_rank);
+  if (A.rows() == 0) return out;
+  const SchurForm schur = schur_form(A);  // one for both tests
+  auto unstab = unreachable_modes(A, schur, B, 1.0 - circle, tol.mode_rank);
   if (!unstab.empty())
     out = "(A, B) is not stabilisable: " + std::to_string(unstab.size()) +
           " mode(s) with |lambda| >= 1 that B does not reach (" + describe_modes(unstab, {}) + ")";
   std::vector<Mode> blind;
-  for (const Mode& md : unreachable_modes(A.transpose(), Q, 1.0 - circle, tol.mode_rank))
+  for (const Mode& md : unreachable_modes(A.transpose(), transposed(schur), Q, 1.0 - circle,
+                                                  tol.mode_rank))
     if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle) blind.push_back(md);
   if (!blind.empty())
     out += (out.empty() ? "" : "; ") + std::to_string(blind.size()) +

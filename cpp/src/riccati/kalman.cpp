@@ -50,11 +50,14 @@ std::vector<MarginalMode> filter_marginal_modes(const Mat& A, const Mat& C, cons
                                                 const Tolerances& tol) {
   const double circle_tol = tol.circle, rtol = tol.mode_rank;
   std::vector<MarginalMode> modes;
+  if (A.rows() == 0) return modes;
+  const SchurForm schur = schur_form(A);  // one for both tests
   // Undetectable from C: unreachable modes of (A', C').
-  for (const auto& md : unreachable_modes(A.transpose(), C.transpose(), 1.0 - circle_tol, rtol))
+  for (const auto& md : unreachable_modes(A.transpose(), transposed(schur), C.transpose(),
+                                          1.0 - circle_tol, rtol))
     modes.push_back({md.eigenvalue, "undetectable", md.direction});
   // Not excited by the process noise, on the unit circle: unreachable modes of (A, Qp).
-  for (const auto& md : unreachable_modes(A, Qp, 1.0 - circle_tol, rtol))
+  for (const auto& md : unreachable_modes(A, schur, Qp, 1.0 - circle_tol, rtol))
     if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle_tol)
       modes.push_back({md.eigenvalue, "unexcited", md.direction});
   return modes;

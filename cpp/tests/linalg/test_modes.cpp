@@ -1,5 +1,6 @@
 // The PBH test of the modes an input matrix does not reach (stabilisability, detectability
 // and the filter's unexcited modes all use it).
+#include <algorithm>
 #include <cmath>
 
 #include "check.hpp"
@@ -76,6 +77,27 @@ MT_TEST_MAIN {
     CHECK(std::abs(T(5, 5) - 0.3) <= 1e-12);
     CHECK((U * T * U.adjoint() - A6.cast<std::complex<double>>()).norm() <= 1e-12 * A6.norm());
     CHECK(T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+
+    // The Schur form of A' from A's: exact (a permutation and a conjugation, no rounding of
+    // its own), triangular, and the same modes of (A', B') as from A' decomposed afresh.
+    const mt::SchurForm f = mt::schur_form(A6), ft = mt::transposed(f);
+    const Eigen::MatrixXcd A6t = A6.transpose().cast<std::complex<double>>();
+    CHECK((ft.U * ft.T * ft.U.adjoint() - A6t).norm() <= 1e-12 * A6.norm());
+    CHECK((ft.U.adjoint() * ft.U - Eigen::MatrixXcd::Identity(6, 6)).norm() <= 1e-12);
+    CHECK(ft.T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+    const Mat Ct = Mat::Zero(6, 1);  // nothing observed: every mode of modulus >= 0.9
+    const auto shared = mt::unreachable_modes(A6.transpose(), ft, Ct, 0.9);
+    const auto fresh = mt::unreachable_modes(A6.transpose(), Ct, 0.9);
+    CHECK(shared.size() == fresh.size() && shared.size() == 3);
+    for (const mt::Mode& md : shared) {  // in another order (the diagonal is reversed)
+      // Rounding of two backward-stable Schur forms of the same matrix; the Jordan pair's
+      // eigenvalue spreads like sqrt(eps) ~ 1e-8, its mean is tested.
+      const mt::Mode* match = nullptr;
+      for (const mt::Mode& other : fresh)
+        if (std::abs(md.eigenvalue - other.eigenvalue) <= 1e-7) match = &other;
+      CHECK(match != nullptr);
+      if (match) CHECK((md.direction - match->direction).norm() <= 1e-6);
+    }
   }
   return mt_test::report();
 }

@@ -25,6 +25,21 @@ struct Mode {
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus,
                                     double rtol = 1e-8);
 
+/// A complex Schur form A = U T U^H (T upper triangular, U unitary), for several tests on
+/// A and A' from one decomposition. Throws kBreakdown when the QR iteration fails.
+struct SchurForm {
+  CMat T, U;
+};
+SchurForm schur_form(const Mat& A);
+
+/// The Schur form of A' from A's in O(n^2): A' = conj(U) T' U^T = (conj(U) J)(J T' J)(J U^T)
+/// with J the reversal permutation, and J T' J is upper triangular.
+SchurForm transposed(const SchurForm& s);
+
+/// unreachable_modes on a given Schur form `schur` of A (A itself sets the rank tolerance).
+std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const Mat& B,
+                                    double min_modulus, double rtol = 1e-8);
+
 /// "lambda = 1 along x0 x1; ..." for messages: each mode's eigenvalue and the (at most
 /// four) states its direction weighs more than 0.1, named by `names` (x<i> past its end).
 std::string describe_modes(const std::vector<Mode>& modes, const std::vector<std::string>& names);
