@@ -45,7 +45,8 @@ SymmetricEigen tridiagonal_eigen(const Vec& diag, const Vec& sub, bool vectors,
 
 /// A = U diag(values) V^H, values descending. `options` are Eigen's ComputeThinU,
 /// ComputeFullU, ComputeThinV, ComputeFullV (or 0 for the values only); U, V are empty
-/// when not asked for.
+/// when not asked for. An Eigen expression must be evaluated to Mat or CMat first (it
+/// converts to both, so the call would be ambiguous).
 struct Svd {
   Vec values;
   Mat U, V;
