@@ -27,6 +27,25 @@ Result symmetric_result(const Solver& es, bool vectors) {
   return r;
 }
 
+template <class Result, class MatT>
+Result jacobi_svd(const MatT& A, int options) {
+  Result r;
+  Eigen::JacobiSVD<MatT> s(A, options);
+  r.values = s.singularValues();
+  if (s.computeU()) r.U = s.matrixU();
+  if (s.computeV()) r.V = s.matrixV();
+  return r;
+}
+
+// T and U of a computed Schur form; false when its QR iteration did not converge.
+template <class Schur, class MatT>
+bool schur_factors(const Schur& schur, MatT& T, MatT& U) {
+  if (schur.info() != Eigen::Success) return false;
+  T = schur.matrixT();
+  U = schur.matrixU();
+  return true;
+}
+
 int eigen_options(bool vectors) {
   return vectors ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly;
 }
@@ -65,40 +84,18 @@ SymmetricEigen tridiagonal_eigen(const Vec& diag, const Vec& sub, bool vectors,
   return symmetric_result<SymmetricEigen>(es, vectors);
 }
 
-Svd svd(const Mat& A, int options) {
-  Svd r;
-  Eigen::JacobiSVD<Mat> s(A, options);
-  r.values = s.singularValues();
-  if (s.computeU()) r.U = s.matrixU();
-  if (s.computeV()) r.V = s.matrixV();
-  return r;
-}
+Svd svd(const Mat& A, int options) { return jacobi_svd<Svd>(A, options); }
 
-ComplexSvd svd(const CMat& A, int options) {
-  ComplexSvd r;
-  Eigen::JacobiSVD<CMat> s(A, options);
-  r.values = s.singularValues();
-  if (s.computeU()) r.U = s.matrixU();
-  if (s.computeV()) r.V = s.matrixV();
-  return r;
-}
+ComplexSvd svd(const CMat& A, int options) { return jacobi_svd<ComplexSvd>(A, options); }
 
 Vec singular_values(const CMat& A) { return svd(A, 0).values; }
 
 bool eigen_real_schur(const Mat& S, Mat& T, Mat& U) {
-  Eigen::RealSchur<Mat> schur(S);
-  if (schur.info() != Eigen::Success) return false;
-  T = schur.matrixT();
-  U = schur.matrixU();
-  return true;
+  return schur_factors(Eigen::RealSchur<Mat>(S), T, U);
 }
 
 bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U) {
-  Eigen::ComplexSchur<CMat> schur(S.cast<std::complex<double>>());
-  if (schur.info() != Eigen::Success) return false;
-  T = schur.matrixT();
-  U = schur.matrixU();
-  return true;
+  return schur_factors(Eigen::ComplexSchur<CMat>(S.cast<std::complex<double>>()), T, U);
 }
 
 }  // namespace mt

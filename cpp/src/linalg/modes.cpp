@@ -35,6 +35,7 @@ std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
 
 SchurForm schur_form(const Mat& A) {
   SchurForm s;
+  if (A.rows() == 0) return s;  // no modes
   if (!complex_schur(A, s.T, s.U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
     throw Error(ErrorCode::kBreakdown, "mode analysis: the complex Schur form did not converge");
   return s;
@@ -48,7 +49,6 @@ SchurForm transposed(const SchurForm& s) {
 }
 
 std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modulus, double rtol) {
-  if (A.rows() == 0) return {};
   return unreachable_modes(A, schur_form(A), B, min_modulus, rtol);
 }
 

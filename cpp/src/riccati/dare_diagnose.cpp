@@ -16,7 +16,6 @@ namespace {
 std::string diagnose_modes(const Mat& A, const Mat& B, const Mat& Q, double circle) {
   const Tolerances tol;
   std::string out;
-  if (A.rows() == 0) return out;
   const SchurForm schur = schur_form(A);  // one for both tests
   auto unstab = unreachable_modes(A, schur, B, 1.0 - circle, tol.mode_rank);
   if (!unstab.empty())

@@ -50,7 +50,6 @@ std::vector<MarginalMode> filter_marginal_modes(const Mat& A, const Mat& C, cons
                                                 const Tolerances& tol) {
   const double circle_tol = tol.circle, rtol = tol.mode_rank;
   std::vector<MarginalMode> modes;
-  if (A.rows() == 0) return modes;
   const SchurForm schur = schur_form(A);  // one for both tests
   // Undetectable from C: unreachable modes of (A', C').
   for (const auto& md : unreachable_modes(A.transpose(), transposed(schur), C.transpose(),

@@ -32,6 +32,11 @@ MT_TEST_MAIN {
   auto rot = mt::unreachable_modes(R, Mat::Zero(2, 1), 0.0);
   CHECK(rot.size() == 1);
   if (!rot.empty()) CHECK(std::abs(rot[0].eigenvalue - std::complex<double>(0, 1)) <= 1e-12);
+  // An empty A has no modes, on a fresh or a given (empty) Schur form.
+  CHECK(mt::schur_form(Mat(0, 0)).T.size() == 0);
+  CHECK(mt::unreachable_modes(Mat(0, 0), Mat(0, 1), 0.0).empty());
+  CHECK(mt::unreachable_modes(Mat(0, 0), mt::transposed(mt::schur_form(Mat(0, 0))), Mat(0, 1), 0.0)
+            .empty());
   // An unnamed state is called x<i> in messages.
   CHECK(mt::describe_modes(modes, {}) == "lambda = 2 along x0");
   {

@@ -26,7 +26,8 @@ std::vector<Mode> unreachable_modes(const Mat& A, const Mat& B, double min_modul
                                     double rtol = 1e-8);
 
 /// A complex Schur form A = U T U^H (T upper triangular, U unitary), for several tests on
-/// A and A' from one decomposition. Throws kBreakdown when the QR iteration fails.
+/// A and A' from one decomposition (empty for an empty A). Throws kBreakdown when the QR
+/// iteration fails.
 struct SchurForm {
   CMat T, U;
 };
