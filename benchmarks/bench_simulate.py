@@ -29,8 +29,10 @@ import types
 import _timing
 
 if __name__ == "__main__":  # BLAS threads are fixed when numpy is imported
-    _ARGS = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.splitlines()[0])
-                                    ).parse_args()
+    _PARSER = _timing.add_common_args(argparse.ArgumentParser(description=__doc__.splitlines()[0]))
+    _PARSER.add_argument("--lanes", action="store_true",
+                         help="only the Monte Carlo lanes table (issue 14: GFLOP/s by size)")
+    _ARGS = _PARSER.parse_args()
     _timing.pin_blas_threads(_ARGS.blas_threads)
 
 import numpy as np  # noqa: E402
@@ -50,23 +52,81 @@ PREVIEW = 160
 
 def quad_sized(seed=0):
     """A random stable plant of the quadrotor's size and a stabilising stand-in design."""
+    return loop_of_size(N_X, N_U, N_D, N_Y, N_R, seed)
+
+
+def loop_of_size(n, m, nd, p, r, seed=0):
+    """A random stable plant (n states, m inputs, nd disturbances, p measurements, r tracked
+    outputs, V = I) and a stabilising stand-in design; also Aa, Ca of the filter."""
     rng = np.random.default_rng(seed)
-    A = rng.standard_normal((N_X, N_X))
+    A = rng.standard_normal((n, n))
     A *= 0.95 / max(abs(np.linalg.eigvals(A)))
-    B, G = rng.standard_normal((N_X, N_U)), rng.standard_normal((N_X, N_D))
-    Cr, C, H = (rng.standard_normal((N_R, N_X)), rng.standard_normal((N_Y, N_X)),
-                rng.standard_normal((N_Y, N_D)))
-    plant = Plant(A, B, G, Cr, C, H, np.eye(N_Y), dt=0.01)
-    Kx = dlqr(A, B, np.eye(N_X), np.eye(N_U))[0]
-    Aa = np.block([[A, G], [np.zeros((N_D, N_X)), np.eye(N_D)]])
+    B, G = rng.standard_normal((n, m)), rng.standard_normal((n, nd))
+    Cr, C, H = (rng.standard_normal((r, n)), rng.standard_normal((p, n)),
+                rng.standard_normal((p, nd)))
+    plant = Plant(A, B, G, Cr, C, H, np.eye(p), dt=0.01)
+    Kx = dlqr(A, B, np.eye(n), np.eye(m))[0]
+    Aa = np.block([[A, G], [np.zeros((nd, n)), np.eye(nd)]])
     Ca = np.hstack([C, H])
-    L = dlqe_filter(Aa, np.vstack([np.zeros((N_X, N_D)), np.eye(N_D)]), Ca,
-                    0.1 * np.eye(N_D), np.eye(N_Y))[0]
-    Iphi = np.linalg.inv(np.eye(N_X) - (A - B @ Kx))
-    Finv = np.linalg.inv(Cr @ Iphi @ B)
-    des = types.SimpleNamespace(Kx=Kx, KS2=0.1 * rng.standard_normal((N_U, N_R)), Kr=Finv,
+    L = dlqe_filter(Aa, np.vstack([np.zeros((n, nd)), np.eye(nd)]), Ca,
+                    0.1 * np.eye(nd), np.eye(p))[0]
+    Iphi = np.linalg.inv(np.eye(n) - (A - B @ Kx))
+    Finv = np.linalg.pinv(Cr @ Iphi @ B)
+    des = types.SimpleNamespace(Kx=Kx, KS2=0.1 * rng.standard_normal((m, r)), Kr=Finv,
                                 Kd=-Finv @ Cr @ Iphi @ G, L=L)
     return plant, des, Aa, Ca
+
+
+def loop_flops(n, m, nd, p, r):
+    """Floating-point operations of one closed-loop step: the simulator's six products
+    ([B A G], [C H V], Cr; the filter's update, the law, the time update), 2 per entry."""
+    na = n + nd
+    entries = n * (m + n + nd) + p * (n + nd + p) + r * n + na * (na + p) + m * (2 * r + na) \
+        + na * (na + m)
+    return 2 * entries
+
+
+def lanes_table(args):
+    """Monte Carlo on one thread by lanes (realisations in lockstep), at several sizes, in
+    GFLOP/s against numpy's one-thread matrix product (the machine's GEMM peak here)."""
+    from minimax_track._core import monte_carlo_lanes
+    rounds = _timing.repeats_of(args)
+    sizes = (14, 30, 50, 100)
+    lanes = (1, 2, 4, 8)
+    R, N = 16, (500 if args.quick else 2000)
+    a = np.random.default_rng(0).standard_normal((1000, 1000))
+    cases = {"numpy 1000 x 1000 product": (2e9, lambda: a @ a)}
+    for n in sizes:
+        m, nd, p, r = max(2, n // 5), 3, n, 4
+        plant, des, _, _ = loop_of_size(n, m, nd, p, r)
+        rng = np.random.default_rng(1)
+        kw = dict(r=rng.standard_normal((N + 1, r)), d=rng.standard_normal((N, nd)),
+                  w=GaussianNoise(0.01 * np.eye(nd)), v=GaussianNoise(0.01 * np.eye(p)),
+                  realisations=R, threads=1)
+        ref = monte_carlo(plant, des, lanes=1, **kw).rms
+        for L in lanes:
+            # same bits by construction (ClosedLoop::run_lanes); checked, never assumed
+            assert np.array_equal(monte_carlo(plant, des, lanes=L, **kw).rms, ref)
+            cases[f"n = {n:3d}, lanes = {L}"] = (
+                R * N * loop_flops(n, m, nd, p, r),
+                lambda plant=plant, des=des, kw=kw, L=L: monte_carlo(plant, des, lanes=L, **kw))
+    t = {k: [] for k in cases}
+    for _ in range(rounds):
+        for name, (_, fn) in cases.items():
+            t[name].append(timed(fn)[0])
+    print(f"Monte Carlo by lanes, 1 thread, R = {R}, N = {N}; medians of {rounds} interleaved "
+          f"rounds; {_timing.machine_line()}")
+    peak = cases["numpy 1000 x 1000 product"][0] / statistics.median(t["numpy 1000 x 1000 product"])
+    print(f"GEMM peak (numpy, 1 thread): {peak / 1e9:.1f} GFLOP/s; mt.monte_carlo's default: "
+          f"{monte_carlo_lanes(R)} lanes")
+    print(f"{'case':<22} {'GFLOP/s':>8} {'of peak':>8} {'vs lanes = 1':>13}")
+    for n in sizes:
+        base = statistics.median(t[f"n = {n:3d}, lanes = 1"])
+        for L in lanes:
+            name = f"n = {n:3d}, lanes = {L}"
+            med = statistics.median(t[name])
+            rate = cases[name][0] / med
+            print(f"{name:<22} {rate / 1e9:8.2f} {rate / peak:8.0%} {base / med:12.2f}x")
 
 
 def signals(N, seed=1):
@@ -122,6 +182,8 @@ def on_threads(fn, threads):
 
 
 def main(args):
+    if args.lanes:
+        return lanes_table(args)
     q = args.quick
     rounds = _timing.repeats_of(args)
     plant, des, Aa, Ca = quad_sized()

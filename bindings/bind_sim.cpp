@@ -151,6 +151,8 @@ static mt_bind::Register register_sim([](py::module_& m) {
         },
         py::arg("noise"), py::arg("rows"), py::arg("seed"), py::arg("stream"));
   m.def("realisation_seed", &mt::realisation_seed, py::arg("seed"), py::arg("i"));
+  m.def("monte_carlo_lanes", &mt::monte_carlo_lanes, py::arg("realisations"),
+        "The realisations monte_carlo steps in lockstep by default (lanes=0).");
 
   py::class_<mt::EarthFrame>(m, "EarthFrame")
       .def(py::init<>())
@@ -236,7 +238,7 @@ static mt_bind::Register register_sim([](py::module_& m) {
            const RowRef& r, const RowRef& d, const RowRef& w, const RowRef& v,
            const mt::Noise& w_noise, const mt::Noise& v_noise, const mt::EarthFrame& d_frame,
            const Vec& x0, const Vec& z0, long preview, long realisations, std::uint64_t seed,
-           int threads,
+           int threads, int lanes,
            bool trajectories, std::pair<long, long> win, std::pair<long, long> steady,
            const mt::PlantModel* model) {
           mt::SimInputs in = inputs(r, d, w, v, w_noise, v_noise, d_frame, x0, z0, preview);
@@ -244,6 +246,7 @@ static mt_bind::Register register_sim([](py::module_& m) {
           opt.realisations = realisations;
           opt.seed = seed;
           opt.threads = threads;
+          opt.lanes = lanes;
           opt.trajectories = trajectories;
           opt.window = window(win);
           opt.steady = window(steady);
@@ -269,8 +272,8 @@ static mt_bind::Register register_sim([](py::module_& m) {
         py::arg("v"), py::arg("w_noise"), py::arg("v_noise"), py::arg("d_frame"),
         py::arg("x0"), py::arg("z0"), py::arg("preview"), py::arg("realisations"),
         py::arg("seed"),
-        py::arg("threads"), py::arg("trajectories"), py::arg("window"), py::arg("steady"),
-        py::arg("model").none(true));
+        py::arg("threads"), py::arg("lanes"), py::arg("trajectories"), py::arg("window"),
+        py::arg("steady"), py::arg("model").none(true));
 
   m.def("tracking_metrics",
         [](const Mat& e, std::pair<long, long> win, std::pair<long, long> steady) {

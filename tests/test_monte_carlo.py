@@ -9,7 +9,7 @@ from minimax_track.metrics import tracking_metrics
 from minimax_track.montecarlo import monte_carlo
 from minimax_track.signals import GaussianNoise, UniformNoise, realisation_seed
 from minimax_track.simulation import simulate
-from support.designs import stand_in
+from support.designs import real_design, stand_in
 from support.plants import small_plant
 
 
@@ -115,3 +115,59 @@ def test_bad_input(setup, bad):
     kw.update(bad)
     with pytest.raises(InputError):
         monte_carlo(plant, design, **kw)
+
+
+@pytest.mark.parametrize("case", ["small", "large", "preview"])
+def test_lanes_give_the_same_bits(case):
+    """Realisations stepped in lockstep (lanes) are each the run simulate gives, bit for bit:
+    the products share the loads of their matrices but keep each lane's sums. Sizes cover
+    one and several 32-row panels of the packed products and lane groups of 4, 2 and 1."""
+    n = {"small": 4, "large": 37, "preview": 6}[case]
+    plant = small_plant(seed=3, n=n, m=3, nd=2, r=2, p=n)
+    des = real_design(plant) if case == "preview" else stand_in(plant)
+    N = 40
+    rng = np.random.default_rng(5)
+    kw = dict(r=rng.standard_normal((N + 1, plant.r)), d=rng.standard_normal((N, plant.nd)),
+              w=GaussianNoise(0.05 * np.eye(plant.nd)), v=UniformNoise(0.1 * np.ones(plant.nv)),
+              x0=rng.standard_normal(plant.n))
+    if case == "preview":
+        kw.update(preview=7, extend="hold")
+    runs = {lanes: monte_carlo(plant, des, realisations=11, seed=2, threads=2, lanes=lanes,
+                               trajectories=True, **kw)
+            for lanes in (1, 2, 3, 4, 8, None)}
+    for lanes, mc in runs.items():
+        for name in ("x", "xhat", "dhat", "u", "e"):
+            np.testing.assert_array_equal(getattr(mc, name), getattr(runs[1], name),
+                                          err_msg=f"lanes={lanes}: {name}")
+        np.testing.assert_array_equal(mc.rms, runs[1].rms)
+    sim = simulate(plant, des, seed=realisation_seed(2, 9), **kw)
+    np.testing.assert_array_equal(runs[4].x[9], sim.x)
+    np.testing.assert_array_equal(runs[4].u[9], sim.u)
+
+
+def test_lanes_with_a_nonlinear_model():
+    """The quadrotor's nonlinear model: the model steps lane by lane, the controller's
+    products are shared; each realisation is still the single run's."""
+    from minimax_track.models import quadrotor_nonlinear
+    from minimax_track.scenarios.quadrotor_spiral import design_quadrotor, paper_weights
+    from minimax_track.scenarios.quadrotor_spiral.problem import (D_EARTH, IDX, TS,
+                                                                  spiral_reference)
+    from minimax_track.signals import EarthFrame
+    design = design_quadrotor(paper_weights())
+    plant = design.plant
+    kw = dict(r=spiral_reference(0.5, TS), d=np.asarray(D_EARTH),
+              w=UniformNoise(np.full(3, 0.02)), v=GaussianNoise(np.eye(plant.nv)),
+              model=quadrotor_nonlinear(TS),
+              d_frame=EarthFrame(psi=IDX["psi"], theta=IDX["theta"], phi=IDX["phi"]))
+    a = monte_carlo(plant, design, realisations=5, lanes=3, trajectories=True, **kw)
+    b = monte_carlo(plant, design, realisations=5, lanes=1, trajectories=True, **kw)
+    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_array_equal(a.u, b.u)
+    assert np.abs(a.x[0] - a.x[1]).max() > 0  # the realisations differ
+
+
+@pytest.mark.parametrize("lanes", [0, 9, 2.5])
+def test_bad_lanes(setup, lanes):
+    plant, des, kw = setup
+    with pytest.raises(InputError, match="lanes"):
+        monte_carlo(plant, des, lanes=lanes, **kw)

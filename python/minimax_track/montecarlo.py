@@ -105,7 +105,7 @@ MAX_THREADS = 1024
 
 
 def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, model=None, *,
-                realisations=100, N=None, d_frame=None, seed=0, threads=None,
+                realisations=100, N=None, d_frame=None, seed=0, threads=None, lanes=None,
                 trajectories=False, window=None, steady_window=None, preview=0, extend=None):
     """Run ``realisations`` seeded noise realisations of the closed loop (per design).
 
@@ -125,6 +125,10 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
     threads : int, optional
         Worker threads, 1 to ``MAX_THREADS`` (1024; default ``os.cpu_count()``). Results do
         not depend on it.
+    lanes : int, optional
+        Realisations of a design stepped in lockstep, 1 to 8, sharing the loads of the loop's
+        matrices (default 4, fewer below 32 realisations). Results do not depend on it:
+        realisation i is the same run bit for bit.
     trajectories : bool
         Keep the stacked trajectories (memory D R N (n + ...) doubles), else metrics only.
     window, steady_window : None, (start, stop) or slice
@@ -171,12 +175,13 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
         nthreads = min(os.cpu_count() or 1, MAX_THREADS)
     else:
         nthreads = as_int(threads, "threads", 1, MAX_THREADS)
+    nlanes = 0 if lanes is None else as_int(lanes, "lanes", 1, 8)
     steps = r_arr.shape[0] - 1
     win = resolve_window(window, steps + 1)
     steady = resolve_window(steady_window, steps + 1, default="tail")
     base = as_seed(seed)
     raw = _core.monte_carlo(designs=gains, realisations=R, seed=base, threads=nthreads,
-                            trajectories=bool(trajectories), window=win, steady=steady, **kwargs)
+                            lanes=nlanes, trajectories=bool(trajectories), window=win, steady=steady, **kwargs)
     seeds = [realisation_seed(base, i) for i in range(R)]
     lead = (len(gains),) if many else ()
     return MonteCarloResult(raw, lead, R, steps, int(gains[0].n), r_arr,

@@ -11,6 +11,7 @@ ClosedLoop::ClosedLoop(const PlantModel& model, const Mat& V, const ControllerGa
     : model_(model.clone()), V_(V), ctrl_(gains) {
   const long n = model_->n(), nd = model_->nd(), p = model_->p(), r = model_->r();
   const long m = model_->m(), nv = V_.cols();
+  n_ = n, m_ = m, nd_ = nd, p_ = p, r_ = r, nv_ = nv, na_ = gains.na();
   if (const auto* lin = dynamic_cast<const LinearPlant*>(model_.get())) {
     const Plant& pl = lin->plant();
     linear_ = true;
@@ -51,115 +52,201 @@ void ClosedLoop::feedforward_block(const SimInputs& in, long k, long count) {
 
 void ClosedLoop::run(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
                      MetricsAccumulator* metrics) {
-  if (linear_) run_impl<true>(in, seed, rec, metrics);
-  else run_impl<false>(in, seed, rec, metrics);
+  ClosedLoop* self = this;
+  run_lanes(&self, 1, in, &seed, &rec, &metrics);
 }
 
-template <bool Linear>
-void ClosedLoop::run_impl(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
-                          MetricsAccumulator* metrics) {
-  const PlantModel& pm = *model_;
-  const long n = pm.n(), nd = pm.nd(), p = pm.p(), r = pm.r(), m = pm.m();
-  const long nv = V_.cols(), na = ctrl_.gains().na();
-  const long N = in.N();
-  Rng rng_w(seed, 0), rng_v(seed, 1);
+void ClosedLoop::run_lanes(ClosedLoop* const* loops, int lanes, const SimInputs& in,
+                           const std::uint64_t* seeds, const SimRecord* recs,
+                           MetricsAccumulator* const* metrics) {
+  for (int l0 = 0; l0 < lanes; l0 += kMaxLanes) {
+    const int count = std::min(kMaxLanes, lanes - l0);
+    for (int l = 0; l < count; ++l)
+      loops[l0 + l]->begin(in, seeds[l0 + l], recs[l0 + l], metrics[l0 + l]);
+    if (loops[l0]->linear_) run_impl<true>(loops + l0, count, in);
+    else run_impl<false>(loops + l0, count, in);
+  }
+}
 
-  // Linear: x_k, dw_k, v_k live in q = [ut; x; dw; v], two of them alternating so that
-  // [B A G] q_k can write x_{k+1} straight into q_{k+1}. Otherwise in x_, dw_, vk_.
-  double *q = nullptr, *x = x_.data(), *dw = dw_.data(), *v = vk_.data();
-  auto place = [&](long k) {  // the buffers of step k (linear)
-    q = q_[k & 1].data();
-    x = q + m;
-    dw = x + n;
-    v = dw + nd;
-  };
-  if constexpr (Linear) place(0);
-  // The tracking output of x_k, written where it is recorded when it is.
-  auto track = [&](long k) -> const double* {
-    double* yr = rec.yr ? rec.yr + k * r : yr_.data();
-    if constexpr (Linear) {
-      Cr_.apply(x, yr);
-    } else {
-      pm.track(x_, yr_);
-      if (rec.yr) copy_row(yr_.data(), r, yr);
-    }
-    return yr;
-  };
-  auto score = [&](long k, const double* yr) {  // e_k = yr_k - r_k
-    if (!metrics && !rec.e) return;
-    const double* rk = in.r.row(k);
-    double* e = rec.e ? rec.e + k * r : e_.data();
-    for (long i = 0; i < r; ++i) e[i] = yr[i] - rk[i];
-    if (metrics) metrics->add(k, e);
-  };
+// The stages below run once per lane per step: inlined into run_impl, a single run costs
+// what the loop written out in one function did (callgrind: +20 % instructions per step as
+// calls, and the virtual PlantModel sizes read per step, before).
+#if defined(__GNUC__)
+#define MT_STAGE __attribute__((always_inline)) inline
+#else
+#define MT_STAGE inline
+#endif
+
+MT_STAGE void ClosedLoop::place(long k) {  // the buffers of step k (linear)
+  cur_q_ = q_[k & 1].data();
+  cur_x_ = cur_q_ + m_;
+  cur_dw_ = cur_x_ + n_;
+  cur_v_ = cur_dw_ + nd_;
+}
+
+void ClosedLoop::begin(const SimInputs& in, std::uint64_t seed, const SimRecord& rec,
+                       MetricsAccumulator* metrics) {
+  const long n = n_, m = m_, na = na_;
+  rng_w_ = Rng(seed, 0);
+  rng_v_ = Rng(seed, 1);
+  rec_ = rec;
+  metrics_ = metrics;
+  if (linear_) {
+    place(0);
+  } else {
+    cur_x_ = x_.data(), cur_dw_ = dw_.data(), cur_v_ = vk_.data();
+  }
   const long row_doubles = (rec.x ? n : 0) + (rec.z ? na : 0) + (rec.u ? m : 0);
-  const bool stream = 8.0 * double(N) * double(row_doubles) > kStreamBytes;
-
-  if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, x);
-  else std::fill(x, x + n, 0.0);
+  stream_ = 8.0 * double(in.N()) * double(row_doubles) > kStreamBytes;
+  if (in.x0.size()) std::copy(in.x0.data(), in.x0.data() + n, cur_x_);
+  else std::fill(cur_x_, cur_x_ + n, 0.0);
   if (in.z0.size()) ctrl_.reset(in.z0); else ctrl_.reset();
-  // Preview: the windows' feedforward a block of steps ahead (feedforward_block).
-  const long np = ctrl_.preview();
-  const bool rotate = in.d_frame.enabled && !in.d.empty();
-  const bool w_noise = in.w_noise.active(), v_noise = in.v_noise.active();
+}
+
+// Disturbances and noises of step k, in the plant's frame.
+MT_STAGE void ClosedLoop::draw_inputs(const SimInputs& in, long k) {
+  const long nd = nd_, nv = nv_;
+  if (in.d.empty()) dk_.setZero();
+  else if (in.d_frame.enabled) in.d_frame.rotate(cur_x_, in.d.row(k), dk_.data(), nd);
+  else copy_row(in.d.row(k), nd, dk_.data());
+  if (in.w.empty()) wk_.setZero(); else copy_row(in.w.row(k), nd, wk_.data());
+  if (in.w_noise.active()) in.w_noise.add_sample(rng_w_, wk_.data(), sw_);
+  for (long i = 0; i < nd; ++i) cur_dw_[i] = dk_(i) + wk_(i);
+  if (in.v.empty()) std::fill(cur_v_, cur_v_ + nv, 0.0); else copy_row(in.v.row(k), nv, cur_v_);
+  if (in.v_noise.active()) in.v_noise.add_sample(rng_v_, cur_v_, sv_);
+}
+
+// Nonlinear: the measurement of x_k into the controller.
+MT_STAGE void ClosedLoop::measure_model() {
+  model_->measure(x_, dw_, y_);
+  if (nv_ > 0) y_.noalias() += V_ * vk_;
+  copy_row(y_.data(), p_, ctrl_.measurement());
+}
+
+// The tracking output of x_k, written where it is recorded when it is.
+MT_STAGE const double* ClosedLoop::track(long k) {
+  const long r = r_;
+  double* yr = rec_.yr ? rec_.yr + k * r : yr_.data();
+  if (linear_) {
+    Cr_.apply(cur_x_, yr);
+  } else {
+    model_->track(x_, yr_);
+    if (rec_.yr) copy_row(yr_.data(), r, yr);
+  }
+  return yr;
+}
+
+MT_STAGE void ClosedLoop::score(const SimInputs& in, long k, const double* yr) {  // e_k = yr_k - r_k
+  if (!metrics_ && !rec_.e) return;
+  const long r = r_;
+  const double* rk = in.r.row(k);
+  double* e = rec_.e ? rec_.e + k * r : e_.data();
+  for (long i = 0; i < r; ++i) e[i] = yr[i] - rk[i];
+  if (metrics_) metrics_->add(k, e);
+}
+
+MT_STAGE void ClosedLoop::observe(const SimInputs& in, long k) {
+  const long n = n_;
+  if (rec_.x) record_row(cur_x_, n, rec_.x + k * n, stream_);
+  score(in, k, track(k));
+}
+
+// Without preview: r_{k+1} and r_k into the controller.
+MT_STAGE void ClosedLoop::load_references(const SimInputs& in, long k) {
+  const long r = r_;
+  double* refs = ctrl_.references();
+  copy_row(in.r.row(k + 1), r, refs);
+  copy_row(in.r.row(k), r, refs + r);
+}
+
+// The records of step k once ut_k is known, and ut_k into the plant's input.
+MT_STAGE void ClosedLoop::keep_step(long k) {
+  const long m = m_, p = p_, nd = nd_, nv = nv_;
+  const long na = na_;
+  const double* ut = ctrl_.input();
+  if (rec_.z) record_row(ctrl_.estimate().data(), na, rec_.z + k * na, stream_);
+  if (rec_.u) record_row(ut, m, rec_.u + k * m, stream_);
+  if (rec_.y) copy_row(ctrl_.measurement(), p, rec_.y + k * p);
+  if (rec_.d) copy_row(dk_.data(), nd, rec_.d + k * nd);
+  if (rec_.w) copy_row(wk_.data(), nd, rec_.w + k * nd);
+  if (rec_.v) copy_row(cur_v_, nv, rec_.v + k * nv);
+  if (linear_) {
+    copy_row(ut, m, cur_q_);
+    prev_q_ = cur_q_;
+    place(k + 1);
+  } else {
+    copy_row(ut, m, ut_.data());
+  }
+}
+
+// Nonlinear: x_{k+1} from the model.
+MT_STAGE void ClosedLoop::step_model() {
+  model_->step(x_, ut_, dw_, xn_);
+  x_.swap(xn_);
+  cur_x_ = x_.data();  // swap exchanged the buffers
+}
+
+void ClosedLoop::finish(const SimInputs& in) {
+  const long N = in.N(), n = n_;
+  if (rec_.x) copy_row(cur_x_, n, rec_.x + N * n);
+  score(in, N, track(N));
+  if (stream_) fence_records();
+}
+
+// One step of every lane, stage by stage: each lane's stages run in the order of a single
+// run, and only the products in between are shared (the same matrices for every lane).
+#undef MT_STAGE
+
+template <bool Linear>
+void ClosedLoop::run_impl(ClosedLoop* const* loops, int lanes, const SimInputs& in) {
+  ClosedLoop& first = *loops[0];
+  const long N = in.N(), m = first.m_, np = first.ctrl_.preview();
+  const double* xs[kMaxLanes];
+  double* ys[kMaxLanes];
+  Controller* ctrls[kMaxLanes];
+  const double* ffs[kMaxLanes];
+  for (int l = 0; l < lanes; ++l) ctrls[l] = &loops[l]->ctrl_;
 
   for (long k = 0; k < N; ++k) {
-    // Disturbances of this step, in the plant's frame.
-    if (in.d.empty()) dk_.setZero();
-    else if (rotate) in.d_frame.rotate(x, in.d.row(k), dk_.data(), nd);
-    else copy_row(in.d.row(k), nd, dk_.data());
-    if (in.w.empty()) wk_.setZero(); else copy_row(in.w.row(k), nd, wk_.data());
-    if (w_noise) in.w_noise.add_sample(rng_w, wk_.data(), sw_);
-    for (long i = 0; i < nd; ++i) dw[i] = dk_(i) + wk_(i);
-    if (in.v.empty()) std::fill(v, v + nv, 0.0); else copy_row(in.v.row(k), nv, v);
-    if (v_noise) in.v_noise.add_sample(rng_v, v, sv_);
-
+    for (int l = 0; l < lanes; ++l) loops[l]->draw_inputs(in, k);
     // Measurement (into the controller) and tracking output of x_k.
-    double* y = ctrl_.measurement();
     if constexpr (Linear) {
-      M_.apply(x, y);
+      if (lanes == 1) {
+        first.M_.apply(first.cur_x_, first.ctrl_.measurement());
+      } else {
+        for (int l = 0; l < lanes; ++l)
+          xs[l] = loops[l]->cur_x_, ys[l] = loops[l]->ctrl_.measurement();
+        first.M_.apply_lanes(xs, ys, lanes);
+      }
     } else {
-      pm.measure(x_, dw_, y_);
-      if (nv > 0) y_.noalias() += V_ * vk_;
-      copy_row(y_.data(), p, y);
+      for (int l = 0; l < lanes; ++l) loops[l]->measure_model();
     }
-    if (rec.x) record_row(x, n, rec.x + k * n, stream);
-    score(k, track(k));
+    for (int l = 0; l < lanes; ++l) loops[l]->observe(in, k);
 
     if (np) {
+      // The references are the lanes' common input: the first lane's feedforward serves all.
       const long j = k % kBlock;
-      if (j == 0) feedforward_block(in, k, std::min(kBlock, N - k));
-      ctrl_.step_with_feedforward(ffb_.data() + j * m);
+      if (j == 0) first.feedforward_block(in, k, std::min(kBlock, N - k));
+      for (int l = 0; l < lanes; ++l) ffs[l] = first.ffb_.data() + j * m;
+      Controller::step_with_feedforward_lanes(ctrls, lanes, ffs);
     } else {
-      double* refs = ctrl_.references();
-      copy_row(in.r.row(k + 1), r, refs);
-      copy_row(in.r.row(k), r, refs + r);
-      ctrl_.step_in_place();
+      for (int l = 0; l < lanes; ++l) loops[l]->load_references(in, k);
+      Controller::step_in_place_lanes(ctrls, lanes);
     }
-    const double* ut = ctrl_.input();
-
-    if (rec.z) record_row(ctrl_.estimate().data(), na, rec.z + k * na, stream);
-    if (rec.u) record_row(ut, m, rec.u + k * m, stream);
-    if (rec.y) copy_row(y, p, rec.y + k * p);
-    if (rec.d) copy_row(dk_.data(), nd, rec.d + k * nd);
-    if (rec.w) copy_row(wk_.data(), nd, rec.w + k * nd);
-    if (rec.v) copy_row(v, nv, rec.v + k * nv);
+    for (int l = 0; l < lanes; ++l) loops[l]->keep_step(k);
 
     if constexpr (Linear) {
-      copy_row(ut, m, q);
-      const double* qk = q;
-      place(k + 1);
-      P_.apply(qk, x);
+      if (lanes == 1) {
+        first.P_.apply(first.prev_q_, first.cur_x_);
+      } else {
+        for (int l = 0; l < lanes; ++l) xs[l] = loops[l]->prev_q_, ys[l] = loops[l]->cur_x_;
+        first.P_.apply_lanes(xs, ys, lanes);
+      }
     } else {
-      copy_row(ut, m, ut_.data());
-      pm.step(x_, ut_, dw_, xn_);
-      x_.swap(xn_);
-      x = x_.data();  // swap exchanged the buffers
+      for (int l = 0; l < lanes; ++l) loops[l]->step_model();
     }
   }
-  if (rec.x) copy_row(x, n, rec.x + N * n);
-  score(N, track(N));
-  if (stream) fence_records();
+  for (int l = 0; l < lanes; ++l) loops[l]->finish(in);
 }
 
 }  // namespace mt

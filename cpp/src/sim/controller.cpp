@@ -1,5 +1,6 @@
 #include "minimax_track/sim/controller.hpp"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -232,15 +233,54 @@ void Controller::step_unchecked(const Vec& y, const Vec& r_k, const Vec& r_next,
   ut = Eigen::Map<const Vec>(input(), g_.m());
 }
 
-void Controller::step_plain() {
-  const long a = g_.na(), r = g_.r();
-  double* z = s2_.data() + 2 * r;
-  Mz_.apply(s1_.data(), z);                // measurement update
-  Ku_.apply(s2_.data(), z + a);            // law (17)
-  Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
+namespace {
+
+// Lanes are stepped in groups of this many (pointer arrays on the stack).
+constexpr int kLaneGroup = 8;
+
+// out_of(l) = M in_of(l) for the controllers c[0 .. lanes), in groups.
+template <class In, class Out>
+void lanes_product(const PackedMatrix& M, int lanes, In in_of, Out out_of) {
+  if (lanes == 1) return M.apply(in_of(0), out_of(0));  // a single run: no pointer arrays
+  for (int l0 = 0; l0 < lanes; l0 += kLaneGroup) {
+    const int count = std::min(kLaneGroup, lanes - l0);
+    const double* in[kLaneGroup];
+    double* out[kLaneGroup];
+    for (int l = 0; l < count; ++l) in[l] = in_of(l0 + l), out[l] = out_of(l0 + l);
+    M.apply_lanes(in, out, count);
+  }
 }
 
-void Controller::step_preview(bool push) {
+}  // namespace
+
+void Controller::step_in_place_lanes(Controller* const* c, int lanes) {
+  if (lanes < 1) return;
+  if (!c[0]->np_) return plain_lanes(c, lanes);
+  const double* ff[kLaneGroup];
+  for (int l0 = 0; l0 < lanes; l0 += kLaneGroup) {
+    const int count = std::min(kLaneGroup, lanes - l0);
+    for (int l = 0; l < count; ++l) {
+      c[l0 + l]->preview_feedforward(true);
+      ff[l] = c[l0 + l]->ff_.data();
+    }
+    finish_lanes(c + l0, count, ff);
+  }
+}
+
+void Controller::plain_lanes(Controller* const* c, int lanes) {
+  const Controller& g = *c[0];
+  const long a = g.g_.na(), r = g.g_.r();
+  // s1 = [zp; y], s2 = [r_{k+1}; r_k; z; ut] (see the header)
+  auto s1 = [&](int l) { return c[l]->s1_.data(); };
+  auto s2 = [&](int l) { return c[l]->s2_.data(); };
+  auto z = [&](int l) { return c[l]->s2_.data() + 2 * r; };
+  auto ut = [&](int l) { return c[l]->s2_.data() + 2 * r + a; };
+  lanes_product(g.Mz_, lanes, s1, z);   // measurement update
+  lanes_product(g.Ku_, lanes, s2, ut);  // law (17)
+  lanes_product(g.Mp_, lanes, z, s1);   // time update with the real model (ERRATA E8)
+}
+
+void Controller::preview_feedforward(bool push) {
   const long r = g_.r(), W = np_ + 1;
   if (push) {  // r_{k+1+Np} replaces the oldest row r_k, in both copies
     const long slot = head_;
@@ -251,17 +291,28 @@ void Controller::step_preview(bool push) {
     for (long c = 0; c < r; ++c) lo[c] = hi[c] = in[c];
   }
   Kw_.apply(window(), ff_.data());         // Kr r_{k+1} + the previewed feedforward
-  finish_preview(ff_.data());
 }
 
-void Controller::finish_preview(const double* ff) {
-  const long a = g_.na(), r = g_.r(), m = g_.m();
-  double* z = s2_.data() + 2 * r;
-  double* ut = z + a;
-  Mz_.apply(s1_.data(), z);                // measurement update
-  Kz_.apply(z, ut);                        // -Kx xhat + Kd dhat
-  for (long i = 0; i < m; ++i) ut[i] += ff[i];
-  Mp_.apply(z, s1_.data());                // time update with the real model (ERRATA E8)
+void Controller::step_preview(bool push) {
+  preview_feedforward(push);
+  const double* ff = ff_.data();
+  Controller* self = this;
+  finish_lanes(&self, 1, &ff);
+}
+
+void Controller::finish_lanes(Controller* const* c, int lanes, const double* const* ff) {
+  const Controller& g = *c[0];
+  const long a = g.g_.na(), r = g.g_.r(), m = g.g_.m();
+  auto s1 = [&](int l) { return c[l]->s1_.data(); };
+  auto z = [&](int l) { return c[l]->s2_.data() + 2 * r; };
+  auto ut = [&](int l) { return c[l]->s2_.data() + 2 * r + a; };
+  lanes_product(g.Mz_, lanes, s1, z);   // measurement update
+  lanes_product(g.Kz_, lanes, z, ut);   // -Kx xhat + Kd dhat
+  for (int l = 0; l < lanes; ++l) {
+    double* u = ut(l);
+    for (long i = 0; i < m; ++i) u[i] += ff[l][i];
+  }
+  lanes_product(g.Mp_, lanes, z, s1);   // time update with the real model (ERRATA E8)
 }
 
 void Controller::window_feedforward(const double* refs, long count, double* ff) const {

@@ -14,6 +14,20 @@
 
 namespace mt {
 
+namespace {
+
+// Lanes of a block by default (bench_simulate.py --lanes: 4 and 8 are within noise of each
+// other; 4 leaves more blocks to share among threads).
+constexpr long kDefaultLanes = 4;
+// ... and at least this many blocks (lanes fewer then), for the threads' load balance.
+constexpr long kMinBlocks = 8;
+
+}  // namespace
+
+int monte_carlo_lanes(long realisations) {
+  return int(std::clamp(realisations / kMinBlocks, 1L, kDefaultLanes));
+}
+
 MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGains>& designs,
                              const SimInputs& in, const MonteCarloOptions& opt,
                              const PlantModel* model) {
@@ -33,7 +47,9 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
   {  // validate the windows once, here, rather than in a worker thread
     MetricsAccumulator probe(r, N + 1, opt.window, opt.steady);
   }
-
+  if (opt.lanes < 0 || opt.lanes > 8)
+    throw Error(ErrorCode::kInvalidOption,
+                "lanes must be in 0..8 (0: chosen), got " + std::to_string(opt.lanes));
   MonteCarloResult res;
   res.designs = D;
   res.realisations = R;
@@ -50,35 +66,59 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
   }
 
   long threads = opt.threads > 0 ? opt.threads : long(std::thread::hardware_concurrency());
-  threads = std::max(1L, std::min(threads, T));
+  threads = std::max(1L, threads);
+  const long lanes = std::min(R, long(opt.lanes > 0 ? opt.lanes : monte_carlo_lanes(R)));
+  // Task t: design t / blocks, realisations (t % blocks) lanes ... + lanes - 1 (fewer in the
+  // last block).
+  const long blocks = (R + lanes - 1) / lanes, tasks = D * blocks;
+  threads = std::min(threads, tasks);
 
   std::atomic<long> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto worker = [&]() {
     try {
-      // One closed loop per design per thread, built on first use: no allocation per task.
-      std::vector<std::unique_ptr<ClosedLoop>> loops(D);
-      for (long t; (t = next.fetch_add(1)) < T;) {
-        const long j = t / R, i = t % R;
-        if (!loops[j]) loops[j] = std::make_unique<ClosedLoop>(pm, plant.V, designs[j]);
-        SimRecord rec;
-        if (opt.trajectories) {
-          rec.x = res.x.data() + t * (N + 1) * n;
-          rec.z = N ? res.z.data() + t * N * na : nullptr;
-          rec.u = N ? res.u.data() + t * N * m : nullptr;
-          rec.yr = res.yr.data() + t * (N + 1) * r;
-          rec.e = res.e.data() + t * (N + 1) * r;
+      // `lanes` closed loops per design per thread, built on first use: no allocation per task.
+      std::vector<std::vector<std::unique_ptr<ClosedLoop>>> loops(D);
+      std::vector<ClosedLoop*> lane_loops(lanes);
+      std::vector<std::uint64_t> seeds(lanes);
+      std::vector<SimRecord> recs(lanes);
+      std::vector<MetricsAccumulator> accs;
+      std::vector<MetricsAccumulator*> acc_ptrs(lanes);
+      for (long task; (task = next.fetch_add(1)) < tasks;) {
+        const long j = task / blocks, i0 = (task % blocks) * lanes;
+        const long count = std::min(lanes, R - i0);
+        auto& mine = loops[j];
+        while (long(mine.size()) < count)
+          mine.push_back(std::make_unique<ClosedLoop>(pm, plant.V, designs[j]));
+        accs.clear();
+        for (long l = 0; l < count; ++l) accs.emplace_back(r, N + 1, opt.window, opt.steady);
+        for (long l = 0; l < count; ++l) {
+          const long t = j * R + i0 + l;  // the result's row block
+          lane_loops[l] = mine[l].get();
+          seeds[l] = realisation_seed(opt.seed, std::uint64_t(i0 + l));
+          recs[l] = SimRecord();
+          if (opt.trajectories) {
+            recs[l].x = res.x.data() + t * (N + 1) * n;
+            recs[l].z = N ? res.z.data() + t * N * na : nullptr;
+            recs[l].u = N ? res.u.data() + t * N * m : nullptr;
+            recs[l].yr = res.yr.data() + t * (N + 1) * r;
+            recs[l].e = res.e.data() + t * (N + 1) * r;
+          }
+          acc_ptrs[l] = &accs[l];
         }
-        MetricsAccumulator acc(r, N + 1, opt.window, opt.steady);
-        loops[j]->run(in, realisation_seed(opt.seed, std::uint64_t(i)), rec, &acc);
-        acc.finish(res.rms.data() + t * r, res.max_abs.data() + t * r,
-                   res.steady_state.data() + t * r);
+        ClosedLoop::run_lanes(lane_loops.data(), int(count), in, seeds.data(), recs.data(),
+                              acc_ptrs.data());
+        for (long l = 0; l < count; ++l) {
+          const long t = j * R + i0 + l;
+          accs[l].finish(res.rms.data() + t * r, res.max_abs.data() + t * r,
+                         res.steady_state.data() + t * r);
+        }
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);
       if (!failure) failure = std::current_exception();
-      next.store(T);  // stop the other workers early
+      next.store(tasks);  // stop the other workers early
     }
   };
 

@@ -1,6 +1,6 @@
 // PackedMatrix: y = M x for every shape the kernels dispatch on (1..8 blocks per panel,
 // several panels, odd row counts, zero columns), exactly rows() entries written, and the
-// same result from an unaligned input.
+// same result from an unaligned input; apply_lanes gives each lane apply's bits exactly.
 #include "check.hpp"
 
 #include <cmath>
@@ -44,6 +44,30 @@ MT_TEST_MAIN {
       P.apply(aligned.data(), shifted.data() + 1);
       for (long i = 0; i < rows; ++i) CHECK(shifted(i + 1) == out[std::size_t(i + 4)]);
       CHECK(shifted(0) == kCanary);
+      // Lanes: 1..7 (groups of 4, 2 and a single one), each lane at its own odd offset, must
+      // write exactly apply's bits and nothing outside its rows (the simulator's lockstep
+      // Monte Carlo relies on realisation i being the same run either way).
+      for (int lanes = 1; lanes <= 7; ++lanes) {
+        std::vector<std::vector<double>> xin(lanes), yout(lanes);
+        std::vector<const double*> xs(lanes);
+        std::vector<double*> ys(lanes);
+        for (int l = 0; l < lanes; ++l) {
+          const Vec xl = Vec::Random(cols);
+          xin[l].assign(std::size_t(cols + l + 1), 0.0);
+          for (long j = 0; j < cols; ++j) xin[l][std::size_t(j + l + 1)] = xl(j);
+          yout[l].assign(std::size_t(rows + 8), kCanary);
+          xs[l] = xin[l].data() + l + 1;
+          ys[l] = yout[l].data() + 3;
+        }
+        P.apply_lanes(xs.data(), ys.data(), lanes);
+        for (int l = 0; l < lanes; ++l) {
+          std::vector<double> one(std::size_t(rows), 0.0);
+          P.apply(xs[l], one.data());
+          for (long i = 0; i < rows; ++i) CHECK(ys[l][i] == one[std::size_t(i)]);
+          for (int i = 0; i < 3; ++i) CHECK(yout[l][std::size_t(i)] == kCanary);
+          for (long i = rows + 3; i < rows + 8; ++i) CHECK(yout[l][std::size_t(i)] == kCanary);
+        }
+      }
       ++shapes;
     }
   }

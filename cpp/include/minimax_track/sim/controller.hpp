@@ -119,7 +119,10 @@ class Controller {
   /// feedforward ff (m entries, from window_feedforward) instead of the held window, which
   /// is neither read nor advanced. ut equals step_in_place()'s with that window bit for bit:
   /// the same products in the same order.
-  void step_with_feedforward(const double* ff) { finish_preview(ff); }
+  void step_with_feedforward(const double* ff) {
+    Controller* self = this;
+    finish_lanes(&self, 1, &ff);
+  }
 
   // In-place stepping for the simulator's loop, without copies in and out: write y_k into
   // measurement() (p entries), r_{k+1} and r_k into references() (2r entries, r_{k+1}
@@ -129,17 +132,31 @@ class Controller {
   double* measurement() { return s1_.data() + g_.na(); }
   double* references() { return s2_.data(); }
   void step_in_place() {
-    if (np_) step_preview(true);
-    else step_plain();
+    Controller* self = this;
+    step_in_place_lanes(&self, 1);
   }
   const double* input() const { return s2_.data() + 2 * g_.r() + g_.na(); }
 
+  // Lanes: the same step for several controllers with the same gains (the realisations of
+  // a Monte Carlo run in lockstep). Each controller's result is bit for bit its own step's;
+  // the products share the loads of the gains (PackedMatrix::apply_lanes).
+  /// step_in_place() of c[0 .. lanes).
+  static void step_in_place_lanes(Controller* const* c, int lanes);
+  /// step_with_feedforward(ff[l]) of c[l], l < lanes.
+  static void step_with_feedforward_lanes(Controller* const* c, int lanes,
+                                          const double* const* ff) {
+    finish_lanes(c, lanes, ff);
+  }
+
  private:
-  void step_plain();
-  // The preview law; push: take references() as r_{k+1+Np} into the ring first.
+  // The law (17) step of c[0 .. lanes).
+  static void plain_lanes(Controller* const* c, int lanes);
+  // The preview law; push: take references() as r_{k+1+Np} into the ring first. Then the
+  // window's feedforward into ff_.
+  void preview_feedforward(bool push);
   void step_preview(bool push);
-  // The preview step once the window's feedforward ff (m) is known.
-  void finish_preview(const double* ff);
+  // The preview step of c[l] once its window's feedforward ff[l] (m) is known.
+  static void finish_lanes(Controller* const* c, int lanes, const double* const* ff);
   void need_preview(const char* what) const;
 
   ControllerGains g_;

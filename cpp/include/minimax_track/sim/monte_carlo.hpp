@@ -18,7 +18,17 @@ struct MonteCarloOptions {
   bool trajectories = false;    ///< also keep x, z, u, yr of every run
   Window window;                ///< RMS / max window over the N+1 samples of e
   Window steady{-1, -1};        ///< steady-state window (default: the last sample)
+  /// Realisations of a design run in lockstep, sharing the loads of the loop's matrices
+  /// (ClosedLoop::run_lanes; the results are the same bits for any value). 0: chosen
+  /// (monte_carlo_lanes); otherwise 1..8.
+  int lanes = 0;
 };
+
+/// The lanes monte_carlo runs when MonteCarloOptions::lanes is 0: 4 (faster than 1 at every
+/// size measured, linear or not: 1.03-1.5x, benchmarks/bench_simulate.py --lanes), fewer
+/// below 32 realisations, so that there are at least 8 blocks to share among the threads.
+/// It does not depend on the number of threads (their scaling is then the loop's own).
+int monte_carlo_lanes(long realisations);
 
 /// Results for D designs and R realisations, task t = j R + i. Metrics are (D R) x r;
 /// trajectories, when kept, are stacked row blocks: x ((D R (N+1)) x n), z ((D R N) x na),

@@ -23,6 +23,10 @@ class PackedMatrix {
   /// The order of the sums is fixed by the shape alone, so results do not depend on memory
   /// alignment or threads (the AVX2 and baseline kernels may differ by rounding: FMA).
   void apply(const double* x, double* y) const;
+  /// y[l] = M x[l] for l < lanes, each bit for bit what apply(x[l], y[l]) writes: the
+  /// lanes (simulations run in lockstep) share the loads of M, in groups of up to 4. No
+  /// y[l] may overlap any x[l'].
+  void apply_lanes(const double* const* x, double* const* y, int lanes) const;
 
  private:
   static constexpr long kPanelBlocks = 8;  // 8 blocks of 4 rows: 8 of the 16 AVX registers
