@@ -93,7 +93,7 @@ def lanes_table(args):
     rounds = _timing.repeats_of(args)
     sizes = (14, 30, 50, 100)
     lanes = (1, 2, 4, 8)
-    R, N = 16, (500 if args.quick else 2000)
+    R, N = 32, (250 if args.quick else 1000)
     a = np.random.default_rng(0).standard_normal((1000, 1000))
     cases = {"numpy 1000 x 1000 product": (2e9, lambda: a @ a)}
     for n in sizes:

@@ -17,15 +17,15 @@ namespace mt {
 namespace {
 
 // Lanes of a block by default (bench_simulate.py --lanes: 4 and 8 are within noise of each
-// other; 4 leaves more blocks to share among threads).
+// other, and 4 leaves more blocks to share among threads; 2 was slower than 1 at n = 14).
 constexpr long kDefaultLanes = 4;
-// ... and at least this many blocks (lanes fewer then), for the threads' load balance.
+// ... when there are at least this many blocks of them, for the threads' load balance.
 constexpr long kMinBlocks = 8;
 
 }  // namespace
 
 int monte_carlo_lanes(long realisations) {
-  return int(std::clamp(realisations / kMinBlocks, 1L, kDefaultLanes));
+  return realisations >= kDefaultLanes * kMinBlocks ? int(kDefaultLanes) : 1;
 }
 
 MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGains>& designs,

@@ -73,7 +73,7 @@ MT_TEST_MAIN {
     refused = e.code() == mt::ErrorCode::kInvalidOption && std::string(e.what()).find("lanes") != std::string::npos;
   }
   CHECK(refused);
-  CHECK(mt::monte_carlo_lanes(100) == 4 && mt::monte_carlo_lanes(16) == 2 &&
-        mt::monte_carlo_lanes(3) == 1);
+  CHECK(mt::monte_carlo_lanes(100) == 4 && mt::monte_carlo_lanes(32) == 4 &&
+        mt::monte_carlo_lanes(31) == 1);
   return mt_test::report();
 }

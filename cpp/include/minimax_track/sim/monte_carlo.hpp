@@ -24,10 +24,11 @@ struct MonteCarloOptions {
   int lanes = 0;
 };
 
-/// The lanes monte_carlo runs when MonteCarloOptions::lanes is 0: 4 (faster than 1 at every
-/// size measured, linear or not: 1.03-1.5x, benchmarks/bench_simulate.py --lanes), fewer
-/// below 32 realisations, so that there are at least 8 blocks to share among the threads.
-/// It does not depend on the number of threads (their scaling is then the loop's own).
+/// The lanes monte_carlo runs when MonteCarloOptions::lanes is 0: 4 from 32 realisations on
+/// (faster than 1 at every size measured, linear or not: 1.04-1.5x, benchmarks/
+/// bench_simulate.py --lanes), so that there are at least 8 blocks to share among the
+/// threads; 1 below. It does not depend on the number of threads (their scaling is then
+/// the loop's own).
 int monte_carlo_lanes(long realisations);
 
 /// Results for D designs and R realisations, task t = j R + i. Metrics are (D R) x r;
