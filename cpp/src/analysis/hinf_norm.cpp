@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "minimax_track/analysis/circle_split.hpp"
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -65,15 +66,15 @@ std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const 
   E.topLeftCorner(n, n).setIdentity();
   E.bottomLeftCorner(n, n) = H;
   E.bottomRightCorner(n, n) = Ab.transpose();
-  Eigen::GeneralizedEigenSolver<Mat> ges(F, E, false);
-  if (ges.info() != Eigen::Success)
+  CVec alpha;
+  Vec beta;
+  if (!generalized_eigenvalues(F, E, alpha, beta))  // LAPACK's dggev from min_size rows
     throw Error(ErrorCode::kNoConvergence, "hinf_norm: the QZ iteration of the level-set pencil "
                                            "did not converge at gamma = " + fmt(gamma));
   const double scale = std::max(F.norm(), E.norm());
   for (long i = 0; i < 2 * n; ++i) {
-    const double beta = ges.betas()(i);
-    if (std::abs(beta) <= std::numeric_limits<double>::epsilon() * scale) continue;  // infinite
-    keep(ges.alphas()(i) / beta);
+    if (std::abs(beta(i)) <= std::numeric_limits<double>::epsilon() * scale) continue;  // infinite
+    keep(alpha(i) / beta(i));
   }
   std::sort(w.begin(), w.end());
   return w;

@@ -32,6 +32,9 @@ using Cplx = std::complex<double>;  // Fortran's complex*16 has the same layout
 using ZgeesFn = void (*)(const char*, const char*, int (*)(const Cplx*), const int*, Cplx*,
                          const int*, int*, Cplx*, Cplx*, const int*, Cplx*, const int*, double*,
                          int*, int*);
+using DggevFn = void (*)(const char*, const char*, const int*, double*, const int*, double*,
+                         const int*, double*, double*, double*, double*, const int*, double*,
+                         const int*, double*, const int*, int*);
 using SetThreadsFn = void (*)(int);
 using CorenameFn = char* (*)();
 
@@ -44,6 +47,7 @@ struct BlasBackend {
   DgeconFn dgecon = nullptr;
   DgeesFn dgees = nullptr;
   ZgeesFn zgees = nullptr;
+  DggevFn dggev = nullptr;
   BlasInfo info;
 };
 
@@ -111,6 +115,7 @@ void load_blas(const std::string& path, const std::string& prefix, long min_size
     b->dgecon = blas_symbol<DgeconFn>(lib, prefix + "dgecon_", path);
     b->dgees = blas_symbol<DgeesFn>(lib, prefix + "dgees_", path);
     b->zgees = blas_symbol<ZgeesFn>(lib, prefix + "zgees_", path);
+    b->dggev = blas_symbol<DggevFn>(lib, prefix + "dggev_", path);
   } catch (...) {
     delete b;
     throw;
@@ -182,6 +187,27 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
   // Deflated subdiagonal entries are zeros in LAPACK's T; cleared so that callers may rely
   // on an exactly triangular T whichever library made it.
   T.triangularView<Eigen::StrictlyLower>().setZero();
+  return info == 0;
+}
+
+bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
+  if (!F.allFinite() || !E.allFinite()) return false;  // as complex_schur
+  const BlasBackend* b = blas_backend_for(F.rows());
+  if (!b) return eigen_generalized_eigenvalues(F, E, alpha, beta);
+  const int n = int(F.rows()), one = 1;
+  Mat A = F, B = E;  // overwritten by the generalized Schur form
+  Vec ar(n), ai(n);
+  beta.resize(n);
+  double query = 0.0, none = 0.0;
+  int lwork = -1, info = 0;
+  b->dggev("N", "N", &n, A.data(), &n, B.data(), &n, ar.data(), ai.data(), beta.data(), &none,
+           &one, &none, &one, &query, &lwork, &info);
+  lwork = std::max(8 * n, int(query));
+  Vec work(lwork);
+  b->dggev("N", "N", &n, A.data(), &n, B.data(), &n, ar.data(), ai.data(), beta.data(), &none,
+           &one, &none, &one, work.data(), &lwork, &info);
+  alpha.resize(n);
+  for (int i = 0; i < n; ++i) alpha(i) = Cplx(ar(i), ai(i));
   return info == 0;
 }
 

@@ -98,4 +98,12 @@ bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U) {
   return schur_factors(Eigen::ComplexSchur<CMat>(S.cast<std::complex<double>>()), T, U);
 }
 
+bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
+  Eigen::GeneralizedEigenSolver<Mat> ges(F, E, false);
+  if (ges.info() != Eigen::Success) return false;
+  alpha = ges.alphas();
+  beta = ges.betas();
+  return true;
+}
+
 }  // namespace mt

@@ -1,6 +1,6 @@
 // The kernels of blas.hpp without a loaded library (Eigen's; the Python tests run them with
 // scipy-openblas loaded and compare): every transpose case of gemm, the LU, the real and
-// complex Schur forms, and load_blas's errors, which must leave the state as it was.
+// complex Schur forms, the generalized eigenvalues, and load_blas's errors, which must leave the state as it was.
 #include <cmath>
 #include <complex>
 #include <random>
@@ -9,6 +9,7 @@
 #include "check.hpp"
 #include "support.hpp"
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 using mt::Mat;
@@ -77,6 +78,31 @@ MT_TEST_MAIN {
     bad(3, 4) = NAN;
     Mat Tr, Ur;
     CHECK(!mt::complex_schur(bad, T, U) && !mt::real_schur(bad, Tr, Ur));
+  }
+  // Generalized eigenvalues: each finite lambda makes F - lambda E singular (its smallest
+  // singular value ~ eps of the pencil's norm), and a singular E gives an infinite one
+  // (beta = 0) for its null direction.
+  {
+    const Mat F = mt_test::gaussian(7, 7, gen);
+    Mat E = mt_test::gaussian(7, 7, gen);
+    E.col(2).setZero();  // E e_2 = 0 with F e_2 != 0: lambda = Inf
+    mt::CVec alpha;
+    mt::Vec beta;
+    CHECK(mt::generalized_eigenvalues(F, E, alpha, beta));
+    CHECK(alpha.size() == 7 && beta.size() == 7);
+    int infinite = 0;
+    const double scale = F.norm() + E.norm();
+    for (long i = 0; i < 7; ++i) {
+      if (std::abs(beta(i)) <= 1e-12 * scale) { ++infinite; continue; }
+      const std::complex<double> lambda = alpha(i) / beta(i);
+      const Eigen::MatrixXcd P = F.cast<std::complex<double>>() - lambda * E.cast<std::complex<double>>();
+      const double smin = mt::singular_values(P).minCoeff();
+      CHECK(smin <= 1e-12 * scale * (1.0 + std::abs(lambda)));
+    }
+    CHECK(infinite == 1);
+    Mat bad = F;
+    bad(1, 1) = NAN;
+    CHECK(!mt::generalized_eigenvalues(bad, E, alpha, beta));
   }
   // load_blas: a missing file and a library without BLAS symbols are named; nothing changes
   {

@@ -63,6 +63,12 @@ bool real_schur(const Mat& S, Mat& T, Mat& U);
 /// iteration did not converge or S is not finite. Preconditions: S square.
 bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 
+/// The generalized eigenvalues lambda_i = alpha_i / beta_i of the pencil F - lambda E
+/// (beta_i = 0: infinite), by LAPACK's dggev (QZ) when the BLAS is loaded and F has at least
+/// min_size rows, else Eigen's GeneralizedEigenSolver (unblocked, ~1.5-3x slower from ~60
+/// rows). Returns false when the QZ iteration did not converge or the pencil is not finite.
+/// Preconditions: F and E square, of one size.
+bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
 /// An LU factorization with partial pivoting of a square matrix, by LAPACK's dgetrf when
 /// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU.
 class LuFactor {

@@ -67,5 +67,8 @@ Vec singular_values(const CMat& A);
 /// (here, so that EigenSolver and the Schur forms share one compiled RealSchur).
 bool eigen_real_schur(const Mat& S, Mat& T, Mat& U);
 bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U);
+/// Eigen's QZ: the generalized eigenvalues alpha_i / beta_i of the pencil (F, E); false when
+/// the iteration did not converge. The fallback of blas.hpp's generalized_eigenvalues.
+bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
 
 }  // namespace mt
