@@ -79,8 +79,8 @@ def test_dare_with_and_without_openblas_agree(n, restore_blas):
 
 @needs_openblas
 def test_design_with_and_without_openblas_agree(restore_blas):
-    # a 14-state quadrotor is below MIN_SIZE; a 48-state random plant takes the BLAS path in
-    # the gamma search's Riccati solves and in the certificates' Schur forms
+    # a 48-state random plant takes the BLAS path in the gamma search's Riccati solves and
+    # in the certificates' Schur forms
     from conftest import default_weights
     from support.plants import random_plant
 

@@ -23,9 +23,11 @@ from .errors import InputError
 
 #: The environment variable read at import: "eigen" (or "off", "0"), "auto", or a path.
 ENV = "MINIMAX_TRACK_BLAS"
-#: Smallest dimension of a kernel sent to the BLAS (benchmarks/README.md, "Run-time BLAS":
-#: below about 40 rows Eigen's SSE2 kernels are as fast as OpenBLAS's calls).
-MIN_SIZE = 40
+#: Smallest dimension of a kernel sent to the BLAS (benchmarks/README.md, 2026-12-17 fourth
+#: session: LAPACK's Schur forms and QZ already beat Eigen's from about 16 rows, while the
+#: products are about even from 16 to 40; 16 made designs 1.01-1.08x faster at n = 14-30 and
+#: changed nothing at n = 60).
+MIN_SIZE = 16
 
 _OFF = ("eigen", "off", "0", "none", "")
 
