@@ -57,7 +57,7 @@ def random_case(np, mt, n, seed=0):
 def agreement(np, peer, plant, w, P, D):
     """Relative differences peer vs mt of gamma and the gains, and whether they agree.
 
-    Each search returns its own point within gamma_tol above the smallest gamma (mt's secant
+    Each search returns its own point within gamma_tol above the smallest gamma (mt's interpolation
     steps and the peer's bisection stop at different points), and near the edge of
     feasibility the gains move much more than gamma (quadrotor: P by 60x the relative change
     of gamma). So the gammas must agree to 2 gamma_tol, and the gains are compared with the
@@ -172,7 +172,7 @@ def main(argv=None):
     print(f"agreement peer vs mt: gamma {rel_gamma:.1e} (peer {P.gamma:.9g}, mt {D.gamma:.9g}); at mt's gamma: "
           + ", ".join(f"{k} {v:.1e}" for k, v in rel.items()))
     print(f"gamma logs identical trial by trial (feasible, failed condition): {same_log} "
-          f"(the peer bisects; mt's secant steps take other trials)")
+          f"(the peer bisects; mt's interpolation steps take other trials)")
 
     ratios, sized_agree = sized_cases(np, mt, peer, repeats, args.quick) if args.sizes else ({}, True)
     agree = agree and sized_agree

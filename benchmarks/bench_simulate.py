@@ -118,7 +118,7 @@ def lanes_table(args):
           f"rounds; {_timing.machine_line()}")
     peak = cases["numpy 1000 x 1000 product"][0] / statistics.median(t["numpy 1000 x 1000 product"])
     print(f"GEMM peak (numpy, 1 thread): {peak / 1e9:.1f} GFLOP/s; mt.monte_carlo's default: "
-          f"{monte_carlo_lanes(R)} lanes")
+          f"{monte_carlo_lanes(R, 1)} lanes")
     print(f"{'case':<22} {'GFLOP/s':>8} {'of peak':>8} {'vs lanes = 1':>13}")
     for n in sizes:
         base = statistics.median(t[f"n = {n:3d}, lanes = 1"])

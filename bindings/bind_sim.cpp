@@ -151,8 +151,8 @@ static mt_bind::Register register_sim([](py::module_& m) {
         },
         py::arg("noise"), py::arg("rows"), py::arg("seed"), py::arg("stream"));
   m.def("realisation_seed", &mt::realisation_seed, py::arg("seed"), py::arg("i"));
-  m.def("monte_carlo_lanes", &mt::monte_carlo_lanes, py::arg("realisations"),
-        "The realisations monte_carlo steps in lockstep by default (lanes=0).");
+  m.def("monte_carlo_lanes", &mt::monte_carlo_lanes, py::arg("realisations"), py::arg("threads"),
+        "How many realisations monte_carlo steps in lockstep by default (lanes=0).");
 
   py::class_<mt::EarthFrame>(m, "EarthFrame")
       .def(py::init<>())

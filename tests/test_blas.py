@@ -123,6 +123,26 @@ def test_complex_schur_users_with_and_without_openblas_agree(restore_blas):
     assert results["eigen"][1] == results["auto"][1] and "x0" in results["auto"][1]
 
 
+@needs_openblas
+def test_level_set_pencil_with_infinite_eigenvalues_agrees(restore_blas):
+    # The H-infinity norm's level-set pencil goes to LAPACK's dggev from MIN_SIZE rows. A
+    # singular A (pure delays: x_{k+1} = shifted x_k) makes the pencil singular in E, so QZ
+    # returns infinite eigenvalues, which both libraries must skip alike.
+    n = 12  # pencil 24 >= MIN_SIZE
+    A = np.diag(np.full(n - 1, 0.9), -1)  # nilpotent-like chain: eigenvalues 0
+    B = np.zeros((n, 2))
+    B[0, 0], B[3, 1] = 1.0, 0.5
+    C = np.random.default_rng(4).standard_normal((2, n))
+    assert 2 * n >= blas.MIN_SIZE
+    norms = {}
+    for library in ("eigen", "auto"):
+        mt.use_blas(library)
+        norms[library] = mt.hinf_norm((A, B, C, np.zeros((2, 2))), dt=True)[0]
+    # rtol = 1e-8 of the level-set iteration; both QZ variants are exact to ~1e-14.
+    assert norms["eigen"] == pytest.approx(norms["auto"], rel=1e-9)
+    assert norms["auto"] > 0.1
+
+
 def test_a_library_that_cannot_serve_is_named_and_changes_nothing(restore_blas):
     before = mt.build_info()["blas"]
     with pytest.raises(mt.InputError, match="/nonexistent/libblas.so"):

@@ -4,6 +4,7 @@ simulate, several designs, metrics-only mode, bad input."""
 import numpy as np
 import pytest
 
+from minimax_track import _core
 from minimax_track.errors import InputError
 from minimax_track.metrics import tracking_metrics
 from minimax_track.montecarlo import monte_carlo
@@ -125,7 +126,7 @@ def test_lanes_give_the_same_bits(case):
     n = {"small": 4, "large": 37, "preview": 6}[case]
     plant = small_plant(seed=3, n=n, m=3, nd=2, r=2, p=n)
     des = real_design(plant) if case == "preview" else stand_in(plant)
-    N = 40
+    N = 140 if case == "preview" else 40  # preview: across the simulator's 64-step blocks
     rng = np.random.default_rng(5)
     kw = dict(r=rng.standard_normal((N + 1, plant.r)), d=rng.standard_normal((N, plant.nd)),
               w=GaussianNoise(0.05 * np.eye(plant.nd)), v=UniformNoise(0.1 * np.ones(plant.nv)),
@@ -143,6 +144,20 @@ def test_lanes_give_the_same_bits(case):
     sim = simulate(plant, des, seed=realisation_seed(2, 9), **kw)
     np.testing.assert_array_equal(runs[4].x[9], sim.x)
     np.testing.assert_array_equal(runs[4].u[9], sim.u)
+
+
+def test_default_lanes_and_several_designs(setup):
+    """32 realisations take the default 4 lanes; with two designs each design's blocks are its
+    own (common random numbers): the same bits as one lane."""
+    plant, des, kw = setup
+    assert _core.monte_carlo_lanes(32, 2) == 4
+    designs = [des, stand_in(plant, seed=2, qw=0.3)]
+    auto = monte_carlo(plant, designs, realisations=32, seed=1, threads=2, trajectories=True, **kw)
+    one = monte_carlo(plant, designs, realisations=32, seed=1, threads=2, lanes=1,
+                      trajectories=True, **kw)
+    np.testing.assert_array_equal(auto.x, one.x)
+    np.testing.assert_array_equal(auto.u, one.u)
+    np.testing.assert_array_equal(auto.rms, one.rms)
 
 
 def test_lanes_with_a_nonlinear_model():

@@ -1393,9 +1393,9 @@ def make_controller_gains(plant: Plant, Kx: typing.Annotated[numpy.typing.ArrayL
     ...
 def monte_carlo(plant: Plant, designs: collections.abc.Sequence[ControllerGains], r: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], d: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], w: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], v: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], w_noise: Noise, v_noise: Noise, d_frame: EarthFrame, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], z0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], preview: typing.SupportsInt | typing.SupportsIndex, realisations: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex, lanes: typing.SupportsInt | typing.SupportsIndex, trajectories: bool, window: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex], steady: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex], model: PlantModel) -> dict:
     ...
-def monte_carlo_lanes(realisations: typing.SupportsInt | typing.SupportsIndex) -> int:
+def monte_carlo_lanes(realisations: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
-    The realisations monte_carlo steps in lockstep by default (lanes=0).
+    How many realisations monte_carlo steps in lockstep by default (lanes=0).
     """
 def noise_samples(noise: Noise, rows: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex, stream: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...

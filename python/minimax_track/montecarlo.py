@@ -127,7 +127,7 @@ def monte_carlo(plant, design, r, d=None, w=None, v=None, x0=None, xhat0=None, m
         not depend on it.
     lanes : int, optional
         Realisations of a design stepped in lockstep, 1 to 8, sharing the loads of the loop's
-        matrices (default 4 from 32 realisations on, else 1). Results do not depend on it:
+        matrices (default 4 when that leaves each thread at least 4 blocks, else 1). Results do not depend on it:
         realisation i is the same run bit for bit.
     trajectories : bool
         Keep the stacked trajectories (memory D R N (n + ...) doubles), else metrics only.

@@ -70,7 +70,8 @@ std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const 
   Vec beta;
   if (!generalized_eigenvalues(F, E, alpha, beta))  // LAPACK's dggev from min_size rows
     throw Error(ErrorCode::kNoConvergence, "hinf_norm: the QZ iteration of the level-set pencil "
-                                           "did not converge at gamma = " + fmt(gamma));
+                                           "did not converge (or the pencil overflowed) at "
+                                           "gamma = " + fmt(gamma));
   const double scale = std::max(F.norm(), E.norm());
   for (long i = 0; i < 2 * n; ++i) {
     if (std::abs(beta(i)) <= std::numeric_limits<double>::epsilon() * scale) continue;  // infinite

@@ -36,23 +36,35 @@ double search_margin(const GammaTrial& t, GammaFailure c) {
   return c == GammaFailure::kMdare ? m * std::abs(m) : m;
 }
 
-// Root of the secant through the two trials (of `log`) nearest to it by |margin of c|; NaN
-// without two such trials.
-double secant_root(const std::vector<GammaTrial>& log, GammaFailure c) {
-  const GammaTrial *t1 = nullptr, *t2 = nullptr;
-  for (const GammaTrial& t : log) {
-    if (!measures(t, c)) continue;
-    const double f = std::abs(search_margin(t, c));
-    if (!t1 || f < std::abs(search_margin(*t1, c))) {
-      t2 = t1;
-      t1 = &t;
-    } else if (!t2 || f < std::abs(search_margin(*t2, c))) {
-      t2 = &t;
+// Root of the interpolation through the trials (of `log`) nearest to it by |margin of c|:
+// inverse quadratic through three (gamma as a quadratic in the margin, at margin 0), else
+// the secant through two; NaN without two such trials. Far from the root the margins curve
+// (the Hessian's grows like gamma^2), which the secant follows only slowly (160 random
+// designs, n = 4-30: 1346 -> 1308 trials, the same gammas to gamma_tol; the quadrotor: 11).
+double interpolated_root(const std::vector<GammaTrial>& log, GammaFailure c) {
+  const GammaTrial* t[3] = {nullptr, nullptr, nullptr};  // by |margin|, smallest first
+  for (const GammaTrial& trial : log) {
+    if (!measures(trial, c)) continue;
+    const double f = std::abs(search_margin(trial, c));
+    int k = 3;
+    while (k > 0 && (!t[k - 1] || f < std::abs(search_margin(*t[k - 1], c)))) --k;
+    if (k == 3) continue;
+    for (int j = 2; j > k; --j) t[j] = t[j - 1];
+    t[k] = &trial;
+  }
+  if (!t[0] || !t[1]) return NAN;
+  const double g0 = t[0]->gamma, g1 = t[1]->gamma;
+  const double f0 = search_margin(*t[0], c), f1 = search_margin(*t[1], c);
+  if (t[2]) {
+    const double g2 = t[2]->gamma, f2 = search_margin(*t[2], c);
+    if (f0 != f1 && f0 != f2 && f1 != f2) {
+      const double x = g0 * f1 * f2 / ((f0 - f1) * (f0 - f2)) +
+                       g1 * f0 * f2 / ((f1 - f0) * (f1 - f2)) +
+                       g2 * f0 * f1 / ((f2 - f0) * (f2 - f1));
+      if (std::isfinite(x)) return x;
     }
   }
-  if (!t1 || !t2) return NAN;
-  const double f1 = search_margin(*t1, c), f2 = search_margin(*t2, c);
-  return f1 != f2 ? t1->gamma - f1 * (t1->gamma - t2->gamma) / (f1 - f2) : NAN;
+  return f0 != f1 ? g0 - f0 * (g0 - g1) / (f0 - f1) : NAN;
 }
 
 }  // namespace
@@ -65,9 +77,9 @@ GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial
   auto in_bracket = [&](double x) { return x >= a && x <= b; };
   double x = NAN;
   if (!bisect && measures(lo, lo.failed)) {
-    // lo's failed condition binds: 1. secant, 2. regula falsi
+    // lo's failed condition binds: 1. interpolation, 2. regula falsi
     p.binding = lo.failed;
-    x = secant_root(log, p.binding);
+    x = interpolated_root(log, p.binding);
     if (!in_bracket(x) && measures(hi, p.binding)) {
       const double fa = search_margin(lo, p.binding), fb = search_margin(hi, p.binding);
       if (fa < 0.0 && fb > 0.0) x = b - fb * (b - a) / (fb - fa);
@@ -77,7 +89,7 @@ GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial
     // fails first going down binds (P >= 0 is left out: it fails by a change of branch, its
     // margin says nothing about where).
     for (GammaFailure c : {GammaFailure::kHessian, GammaFailure::kMdare, GammaFailure::kPhi2Stable}) {
-      const double r = secant_root(log, c);
+      const double r = interpolated_root(log, c);
       if (in_bracket(r) && !(r <= x)) {
         x = r;
         p.binding = c;

@@ -193,10 +193,10 @@ void ClosedLoop::finish(const SimInputs& in) {
   if (stream_) fence_records();
 }
 
-// One step of every lane, stage by stage: each lane's stages run in the order of a single
-// run, and only the products in between are shared (the same matrices for every lane).
 #undef MT_STAGE
 
+// One step of every lane, stage by stage: each lane's stages run in the order of a single
+// run, and only the products in between are shared (the same matrices for every lane).
 template <bool Linear>
 void ClosedLoop::run_impl(ClosedLoop* const* loops, int lanes, const SimInputs& in) {
   ClosedLoop& first = *loops[0];

@@ -19,13 +19,15 @@ namespace {
 // Lanes of a block by default (bench_simulate.py --lanes: 4 and 8 are within noise of each
 // other, and 4 leaves more blocks to share among threads; 2 was slower than 1 at n = 14).
 constexpr long kDefaultLanes = 4;
-// ... when there are at least this many blocks of them, for the threads' load balance.
-constexpr long kMinBlocks = 8;
+// ... when every thread gets at least this many blocks of them (load balance), counting at
+// least 2 threads, so that 1 and 2 threads run the same lanes.
+constexpr long kBlocksPerThread = 4;
 
 }  // namespace
 
-int monte_carlo_lanes(long realisations) {
-  return realisations >= kDefaultLanes * kMinBlocks ? int(kDefaultLanes) : 1;
+int monte_carlo_lanes(long realisations, long threads) {
+  const long blocks = kBlocksPerThread * std::max(threads, 2L);
+  return realisations / kDefaultLanes >= blocks ? int(kDefaultLanes) : 1;
 }
 
 MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGains>& designs,
@@ -67,10 +69,10 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
 
   long threads = opt.threads > 0 ? opt.threads : long(std::thread::hardware_concurrency());
   threads = std::max(1L, threads);
-  const long lanes = std::min(R, long(opt.lanes > 0 ? opt.lanes : monte_carlo_lanes(R)));
+  const long lanes = std::min(R, long(opt.lanes > 0 ? opt.lanes : monte_carlo_lanes(R, threads)));
   // Task t: design t / blocks, realisations (t % blocks) lanes ... + lanes - 1 (fewer in the
   // last block).
-  const long blocks = (R + lanes - 1) / lanes, tasks = D * blocks;
+  const long blocks = R / lanes + (R % lanes != 0), tasks = D * blocks;
   threads = std::min(threads, tasks);
 
   std::atomic<long> next{0};
@@ -78,7 +80,8 @@ MonteCarloResult monte_carlo(const Plant& plant, const std::vector<ControllerGai
   std::mutex failure_mutex;
   auto worker = [&]() {
     try {
-      // `lanes` closed loops per design per thread, built on first use: no allocation per task.
+      // `lanes` closed loops per design per thread, built on first use: no loop is built per
+      // task (only the lanes' small metric accumulators).
       std::vector<std::vector<std::unique_ptr<ClosedLoop>>> loops(D);
       std::vector<ClosedLoop*> lane_loops(lanes);
       std::vector<std::uint64_t> seeds(lanes);

@@ -49,7 +49,8 @@ __attribute__((always_inline)) inline void kernel(const double* a, long n, const
 // [4 b0, 4 (b0 + Bs)) of one panel (leading dimension ld), with exactly kernel<B, S>'s
 // sums for those rows (the same partial sums, in the same order, so the same bits); only
 // the loads of the panel are shared. Bs S L accumulators stay within 12 of the 16 AVX
-// registers, so a panel is done in slices of Bs blocks.
+// registers (the AVX2 build; the baseline one spills, as kernel does), so a panel is done in
+// slices of Bs blocks.
 template <int Bs, int S, int L>
 __attribute__((always_inline)) inline void kernel_lanes(const double* a, long ld, long n,
                                                         const double* const* x, double* const* y,

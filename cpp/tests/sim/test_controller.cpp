@@ -5,6 +5,7 @@
 #include "check.hpp"
 #include <atomic>
 #include <cmath>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
@@ -193,6 +194,36 @@ MT_TEST_MAIN {
     const Mat Kp = Mat::Random(m, Np * r), Ka = Mat::Random(m, r), Kb = Mat::Random(m, r);
     const mt::ControllerGains gp = mt::make_controller_gains(plant, Kx, KS2, Kr, Kd, L, Kp, Ka, Kb);
     CHECK(gp.preview() == Np && g.preview() == 0);
+    // Lanes: 5 controllers stepped together (in_place_lanes; with preview also the
+    // simulator's step_with_feedforward_lanes) give each one's own single steps, bit for bit.
+    for (const mt::ControllerGains* gains : {&g, &gp}) {
+      const int lanes = 5;
+      std::vector<mt::Controller> one(lanes, mt::Controller(*gains)), many = one;
+      std::vector<mt::Controller*> ptrs;
+      for (auto& c : many) ptrs.push_back(&c);
+      const long refs = gains->preview() ? r : 2 * r;
+      for (long k = 0; k < 12; ++k) {
+        for (int l = 0; l < lanes; ++l) {
+          const Vec y = Vec::Random(p), ref = Vec::Random(refs);
+          for (mt::Controller* c : {&one[l], &many[l]}) {
+            std::copy(y.data(), y.data() + p, c->measurement());
+            std::copy(ref.data(), ref.data() + refs, c->references());
+          }
+          one[l].step_in_place();
+        }
+        mt::Controller::step_in_place_lanes(ptrs.data(), lanes);
+        for (int l = 0; l < lanes; ++l)
+          for (long i = 0; i < m; ++i) CHECK(many[l].input()[i] == one[l].input()[i]);
+      }
+      if (gains->preview()) {
+        const Vec ff = Vec::Random(m);
+        std::vector<const double*> ffs(lanes, ff.data());
+        for (int l = 0; l < lanes; ++l) one[l].step_with_feedforward(ff.data());
+        mt::Controller::step_with_feedforward_lanes(ptrs.data(), lanes, ffs.data());
+        for (int l = 0; l < lanes; ++l)
+          for (long i = 0; i < m; ++i) CHECK(many[l].input()[i] == one[l].input()[i]);
+      }
+    }
     mt::Controller cp(gp);
     const long N = 150;  // the simulator's feedforward blocks (64 steps): two and a part
     mt::RowMat R = mt::RowMat::Random(N + 1 + Np, r);

@@ -73,7 +73,8 @@ MT_TEST_MAIN {
     refused = e.code() == mt::ErrorCode::kInvalidOption && std::string(e.what()).find("lanes") != std::string::npos;
   }
   CHECK(refused);
-  CHECK(mt::monte_carlo_lanes(100) == 4 && mt::monte_carlo_lanes(32) == 4 &&
-        mt::monte_carlo_lanes(31) == 1);
+  CHECK(mt::monte_carlo_lanes(32, 1) == 4 && mt::monte_carlo_lanes(32, 2) == 4 &&
+        mt::monte_carlo_lanes(31, 2) == 1 && mt::monte_carlo_lanes(100, 16) == 1 &&
+        mt::monte_carlo_lanes(256, 16) == 4);
   return mt_test::report();
 }

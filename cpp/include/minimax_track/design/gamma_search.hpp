@@ -3,10 +3,11 @@
 // 4 from the LQ tracker's Hessian bound, then shrinks the bracket [lo, hi] (lo infeasible,
 // hi feasible) until hi - lo <= gamma_tol hi, proposing each trial by:
 //   1. when lo's failed condition has a margin there (GammaTrial::margins), that condition
-//      binds: the secant through the two trials where its margin is smallest in modulus
-//      (trials count only where it was evaluated on the stabilising branch: feasible, or
+//      binds: the root of the inverse quadratic interpolation through the three trials where
+//      its margin is smallest in modulus (the secant through two when there are only two;
+//      trials count only where it was evaluated on the stabilising branch: feasible, or
 //      failed exactly that condition), else regula falsi between lo and hi;
-//   2. else (no stabilising solution at lo, say) the secant of the feasible side's margins
+//   2. else (no stabilising solution at lo, say) the same interpolation of the feasible side's margins
 //      of the Hessian (ERRATA N3), of the MDARE's stability (its 1 - rho squared: a
 //      closed-loop pair meets the circle like a square root) and of phi2's, whichever root
 //      in the bracket is largest (fails first going down);

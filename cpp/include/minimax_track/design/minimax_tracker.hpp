@@ -5,7 +5,7 @@
 // is feasible at gamma when four conditions hold (Section V, ERRATA N3): (1) a stabilising
 // solution exists, (2) P >= 0, (3) the disturbance player's Hessian gamma^2 Rd - Bd' P Bd
 // is > 0, (4) phi2 = phi - B Kx2 is stable. The smallest feasible gamma is found by a
-// safeguarded secant search on the binding condition's margin (gamma_search.hpp); then M2 = (I + P M)^-1, T = phi' M2, S1, S2 from Z [S1; S2] = [Q Hr; 0] of
+// safeguarded interpolation search (inverse quadratic, else secant) on the binding condition's margin (gamma_search.hpp); then M2 = (I + P M)^-1, T = phi' M2, S1, S2 from Z [S1; S2] = [Q Hr; 0] of
 // (15), and the gains of (16): Kx2 = Ru^-1 B' P (I + M P)^-1 phi, KS1 = Ru^-1 B' M2 S1,
 // KS2 = Ru^-1 B' M2 S2.
 #pragma once

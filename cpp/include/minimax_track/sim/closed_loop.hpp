@@ -28,7 +28,7 @@ class ClosedLoop {
   /// Several realisations in lockstep: loop l runs seeds[l] into recs[l] and metrics[l]
   /// (may be null), each bit for bit what loops[l]->run() gives; the products of a step
   /// share the loads of their matrices across the lanes (PackedMatrix::apply_lanes).
-  /// Preconditions: run()'s, and every loop built from the same model, V and gains.
+  /// Preconditions: run()'s, and distinct loops, all built from the same model, V and gains.
   static void run_lanes(ClosedLoop* const* loops, int lanes, const SimInputs& in,
                         const std::uint64_t* seeds, const SimRecord* recs,
                         MetricsAccumulator* const* metrics);

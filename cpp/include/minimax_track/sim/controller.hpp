@@ -137,15 +137,15 @@ class Controller {
   }
   const double* input() const { return s2_.data() + 2 * g_.r() + g_.na(); }
 
-  // Lanes: the same step for several controllers with the same gains (the realisations of
-  // a Monte Carlo run in lockstep). Each controller's result is bit for bit its own step's;
+  // Lanes: the same step for several distinct controllers with the same gains (the
+  // realisations of a Monte Carlo run in lockstep; not checked). Each controller's result is bit for bit its own step's;
   // the products share the loads of the gains (PackedMatrix::apply_lanes).
   /// step_in_place() of c[0 .. lanes).
   static void step_in_place_lanes(Controller* const* c, int lanes);
   /// step_with_feedforward(ff[l]) of c[l], l < lanes.
   static void step_with_feedforward_lanes(Controller* const* c, int lanes,
                                           const double* const* ff) {
-    finish_lanes(c, lanes, ff);
+    if (lanes >= 1) finish_lanes(c, lanes, ff);
   }
 
  private:

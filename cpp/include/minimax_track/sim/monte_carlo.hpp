@@ -1,5 +1,6 @@
 // Monte Carlo: many seeded noise realisations, optionally for several designs, on
-// std::threads. Task (design j, realisation i) uses the noise seed realisation_seed(seed, i)
+// std::threads, several realisations of a design in lockstep (lanes). Run (design j,
+// realisation i) uses the noise seed realisation_seed(seed, i)
 // (the same noise for every design: common random numbers) and writes only its own slots,
 // so the results are bit-identical for any number of threads.
 #pragma once
@@ -24,14 +25,14 @@ struct MonteCarloOptions {
   int lanes = 0;
 };
 
-/// The lanes monte_carlo runs when MonteCarloOptions::lanes is 0: 4 from 32 realisations on
+/// The lanes monte_carlo runs on `threads` threads when MonteCarloOptions::lanes is 0: 4
 /// (faster than 1 at every size measured, linear or not: 1.04-1.5x, benchmarks/
-/// bench_simulate.py --lanes), so that there are at least 8 blocks to share among the
-/// threads; 1 below. It does not depend on the number of threads (their scaling is then
-/// the loop's own).
-int monte_carlo_lanes(long realisations);
+/// bench_simulate.py --lanes) when that leaves at least 4 blocks per thread, counting at
+/// least 2 threads (so 4 from 32 realisations on 1 or 2 threads, the same lanes for both);
+/// else 1.
+int monte_carlo_lanes(long realisations, long threads);
 
-/// Results for D designs and R realisations, task t = j R + i. Metrics are (D R) x r;
+/// Results for D designs and R realisations, run t = j R + i. Metrics are (D R) x r;
 /// trajectories, when kept, are stacked row blocks: x ((D R (N+1)) x n), z ((D R N) x na),
 /// u ((D R N) x m), yr and e = yr - r ((D R (N+1)) x r).
 struct MonteCarloResult {

@@ -25,7 +25,7 @@ class PackedMatrix {
   void apply(const double* x, double* y) const;
   /// y[l] = M x[l] for l < lanes, each bit for bit what apply(x[l], y[l]) writes: the
   /// lanes (simulations run in lockstep) share the loads of M, in groups of up to 4. No
-  /// y[l] may overlap any x[l'].
+  /// y[l] may overlap any x[l'] or another y[l'].
   void apply_lanes(const double* const* x, double* const* y, int lanes) const;
 
  private:
