@@ -18,6 +18,7 @@ static mt_bind::Register register_build([](py::module_& m) {
       .def_readonly("compiler", &mt::BuildInfo::compiler)
       .def_readonly("eigen", &mt::BuildInfo::eigen)
       .def_readonly("simd", &mt::BuildInfo::simd)
+      .def_readonly("kernels", &mt::BuildInfo::kernels)
       .def_readonly("blas", &mt::BuildInfo::blas);
   m.def("build_info", &mt::build_info);
   m.def("load_blas", &mt::load_blas, py::arg("path"), py::arg("prefix"), py::arg("min_size"));

@@ -29,6 +29,41 @@ def test_build_info_names_compiler_eigen_simd_and_blas():
     assert info["compiler"] and info["eigen"].startswith("3.")
     assert "SSE2" in info["simd"]  # the baseline x86-64 build (the wheel targets no more)
     assert set(info["blas"]) == {"loaded", "library", "core", "min_size"}
+    assert info["kernels"] in ("avx2+fma", "baseline")
+
+
+def _random_dare(n, seed):
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n))
+    A *= 1.05 / max(abs(np.linalg.eigvals(A)))
+    return A, rng.standard_normal((n, max(1, n // 5))), np.eye(n), np.eye(max(1, n // 5))
+
+
+def test_baseline_kernels_forced_by_the_environment_agree(tmp_path):
+    # MINIMAX_TRACK_ISA=baseline (isa.hpp) runs Eigen's SSE2 products and solves instead of the
+    # AVX2 + FMA kernels; the answers differ by rounding only: X to the equation's condition
+    # times eps (these systems: condition < 1e3, so 1e-11 leaves a factor of ~50), gamma within
+    # gamma_tol (each search stops at its own point within it).
+    code = ("import sys, numpy as np, minimax_track as mt\n"
+            "sys.path.insert(0, sys.argv[2])\n"
+            "from test_blas import _random_dare\n"
+            "from minimax_track.scenarios.quadrotor_spiral import design_quadrotor, paper_weights\n"
+            "X = [mt.dare(*_random_dare(n, 3))[0] for n in (5, 14, 30, 70)]\n"
+            "gamma = design_quadrotor(paper_weights()).gamma\n"
+            "np.savez(sys.argv[1], *X, gamma=gamma, kernels=mt.build_info()['kernels'])\n")
+    env = dict(os.environ, MINIMAX_TRACK_ISA="baseline")
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "b.npz"),
+                          os.path.dirname(__file__)], env=env, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    got = np.load(tmp_path / "b.npz")
+    assert str(got["kernels"]) == "baseline"
+    for i, n in enumerate((5, 14, 30, 70)):
+        X = mt.dare(*_random_dare(n, 3))[0]
+        assert np.linalg.norm(got[f"arr_{i}"] - X) <= 1e-11 * np.linalg.norm(X), n
+    from minimax_track.scenarios.quadrotor_spiral import design_quadrotor, paper_weights
+    D = design_quadrotor(paper_weights())
+    assert abs(float(got["gamma"]) - D.gamma) <= 2 * 1e-6 * D.gamma  # gamma_tol, the default
 
 
 @needs_openblas

@@ -905,6 +905,9 @@ class BuildInfo:
     def eigen(self) -> str:
         ...
     @property
+    def kernels(self) -> str:
+        ...
+    @property
     def simd(self) -> str:
         ...
 class GameChannel:

@@ -5,7 +5,10 @@ PyPI's ``scipy-openblas32`` is installed (a dependency on Linux x86_64), its Ope
 with DYNAMIC_ARCH, is loaded at import and takes the large products and LU factorizations of
 the Riccati doubling: OpenBLAS picks AVX2 + FMA or AVX-512 kernels for the CPU it runs on,
 and baseline ones on an older CPU (never an illegal instruction). Below ``min_size`` rows
-Eigen's kernels stay faster (calls cost more than they save) and are kept.
+Eigen's kernels stay faster (calls cost more than they save) and are kept; products and LU
+solves up to 64 rows go to the core's own AVX2 + FMA kernels when the CPU has them (they beat
+the BLAS's calls there; ``build_info()["kernels"]``, ``MINIMAX_TRACK_ISA=baseline`` to force
+the baseline ones).
 
 Results differ from Eigen's kernels at the rounding level only (another summation order), and
 between CPUs for the same reason; every solution is verified as before (residual, stability
@@ -100,18 +103,21 @@ def build_info():
     -------
     dict
         ``compiler``, ``eigen`` (version), ``simd`` (the instruction sets Eigen's kernels were
-        compiled for) and ``blas``: ``{"loaded", "library", "core", "min_size"}``, ``core``
+        compiled for), ``kernels`` (the instruction set of the core's own kernels, chosen at
+        import from the CPU: ``"avx2+fma"`` or ``"baseline"``; ``MINIMAX_TRACK_ISA=baseline``
+        in the environment before the import forces the baseline) and ``blas``: ``{"loaded", "library", "core", "min_size"}``, ``core``
         being OpenBLAS's kernel family for this CPU (e.g. "Haswell", "SkylakeX").
 
     Examples
     --------
     >>> import minimax_track as mt
     >>> sorted(mt.build_info())
-    ['blas', 'compiler', 'eigen', 'simd']
+    ['blas', 'compiler', 'eigen', 'kernels', 'simd']
     """
     info = _core.build_info()
     b = info.blas
     return {"compiler": info.compiler, "eigen": info.eigen, "simd": info.simd,
+            "kernels": info.kernels,
             "blas": {"loaded": b.loaded, "library": b.library, "core": b.core,
                      "min_size": b.min_size}}
 

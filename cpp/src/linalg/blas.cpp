@@ -11,6 +11,8 @@
 
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/isa.hpp"
+#include "minimax_track/linalg/small_kernels.hpp"
 
 namespace mt {
 
@@ -74,6 +76,10 @@ Fn blas_symbol(void* lib, const std::string& name, const std::string& path) {
 void blas_gemm_into(const MatView& A, bool ta, const MatView& B, bool tb, double beta, Mat& C) {
   const long m = ta ? A.cols() : A.rows(), k = ta ? A.rows() : A.cols();
   const long n = tb ? B.rows() : B.cols();
+  // The small kernels first: up to their limit they beat the BLAS's call and packing.
+  if (small_gemm(m, n, k, A.data(), std::max<long>(1, A.outerStride()), ta, B.data(),
+                 std::max<long>(1, B.outerStride()), tb, C.data(), std::max<long>(1, m), beta != 0.0))
+    return;
   if (const BlasBackend* b = blas_backend_for(std::min({m, n, k}))) {
     const int im = int(m), in = int(n), ik = int(k), lda = int(std::max<long>(1, A.outerStride())),
               ldb = int(std::max<long>(1, B.outerStride())), ldc = int(std::max<long>(1, m));
@@ -212,9 +218,14 @@ bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta)
 }
 
 void LuFactor::compute(const Mat& W) {
-  lapack_ = blas_backend_for(W.rows());
+  // Eigen's factors where the small kernels solve (they beat dgetrs up to their limit).
+  const bool small = kernel_isa() == KernelIsa::kAvx2Fma && W.rows() <= kSmallMax;
+  lapack_ = small ? nullptr : blas_backend_for(W.rows());
   if (!lapack_) {
     eigen_lu_.compute(W);
+    const auto& to = eigen_lu_.permutationP().indices();  // P B has row i of B at row to(i)
+    source_row_.resize(to.size());
+    for (int i = 0; i < int(to.size()); ++i) source_row_(to(i)) = i;
     return;
   }
   lu_ = W;
@@ -248,7 +259,11 @@ double LuFactor::condition_estimate() const {
 
 void LuFactor::solve(const Mat& B, Mat& X) const {
   if (!lapack_) {
-    X = eigen_lu_.solve(B);
+    const long n = eigen_lu_.rows();
+    X.resize(n, B.cols());
+    if (!small_lu_solve(n, eigen_lu_.matrixLU().data(), n, source_row_.data(), B.cols(), B.data(),
+                        std::max<long>(1, B.rows()), X.data(), std::max<long>(1, n)))
+      X = eigen_lu_.solve(B);
     return;
   }
   X = B;

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include "minimax_track/linalg/isa.hpp"
+
 namespace mt {
 
 BuildInfo build_info() {
@@ -16,6 +18,7 @@ BuildInfo build_info() {
   info.eigen = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                "." + std::to_string(EIGEN_MINOR_VERSION);
   info.simd = Eigen::SimdInstructionSetsInUse();
+  info.kernels = kernel_isa_name(kernel_isa());
   info.blas = blas_info();
   return info;
 }

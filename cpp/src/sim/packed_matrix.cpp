@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "minimax_track/linalg/isa.hpp"
+
 namespace mt {
 
 namespace {
@@ -167,9 +169,7 @@ __attribute__((target("avx2,fma"))) void panel_lanes_avx2(const double* a, int b
 }
 
 Kernels choose_kernels() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    return {panel_gemv_avx2, panel_lanes_avx2};
+  if (kernel_isa() == KernelIsa::kAvx2Fma) return {panel_gemv_avx2, panel_lanes_avx2};
   return {panel_gemv_baseline, panel_lanes_baseline};
 }
 #else

@@ -70,7 +70,8 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 /// Preconditions: F and E square, of one size.
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
 /// An LU factorization with partial pivoting of a square matrix, by LAPACK's dgetrf when
-/// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU.
+/// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU (whose
+/// solves go to small_kernels.hpp's AVX2 kernel when it takes them).
 class LuFactor {
  public:
   /// Factors W (copied). Preconditions: W square.
@@ -79,7 +80,7 @@ class LuFactor {
   double pivot_ratio() const;
   /// 1 / (reciprocal 1-norm condition estimate) of W.
   double condition_estimate() const;
-  /// X = W^-1 B. Preconditions: compute() was called; B has W's row count.
+  /// X = W^-1 B. Preconditions: compute() was called; B has W's row count; X is not B.
   void solve(const Mat& B, Mat& X) const;
 
  private:
@@ -88,6 +89,7 @@ class LuFactor {
   Eigen::VectorXi pivots_;                // dgetrf's pivots (lapack_)
   double norm1_ = 0.0;                    // ||W||_1, for dgecon (lapack_)
   Eigen::PartialPivLU<Mat> eigen_lu_;     // otherwise
+  Eigen::VectorXi source_row_;            // row i of P B is row source_row_(i) of B (Eigen's)
 };
 
 }  // namespace mt
