@@ -121,59 +121,100 @@ __attribute__((target("avx2,fma"))) void small_gemm_avx2(long m, long n, long k,
 }
 
 
-// The LU solve, 4 right-hand sides at a time: P B padded with zero rows to a multiple of 4,
-// then L y = P b and U x = y by row blocks of 4. A block's update from the rows solved
-// before it is vectorised over its 4 rows (4 independent sums, one per right-hand side);
-// the 4 x 4 triangle on the diagonal is solved by scalars. Padded rows stay 0 and are
-// never divided by.
+// The 4 x 4 transpose of (r0 r1 r2 r3), in place: rows of 4 right-hand sides become each
+// row's 4 right-hand sides.
+__attribute__((target("avx2,fma"), always_inline)) inline void transpose_4x4(__m256d& r0, __m256d& r1,
+                                                                          __m256d& r2, __m256d& r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// Entry (i, j) of the packed factors, broadcast.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256d lu_entry(const double* F, long np,
+                                                                        long i, long j) {
+  return _mm256_broadcast_sd(F + j * np + i);
+}
+
+// The LU solve, 4 right-hand sides at a time: the factors padded to a multiple of 4 rows and
+// columns with the identity, P B with zero rows, then L y = P b and U x = y by row blocks of
+// 4. A block's update from the rows solved before it is vectorised over its 4 rows (4
+// independent sums, one per right-hand side); the 4 x 4 triangle on the diagonal over the 4
+// right-hand sides, after a transpose. Padded rows stay 0 (their L and U rows are the
+// identity's), so no row needs a test.
 __attribute__((target("avx2,fma"))) void small_lu_solve_avx2(long n, const double* lu, long ldlu,
                                                              const int* source_row, long nrhs,
                                                              const double* B, long ldb, double* X,
                                                              long ldx) {
-  alignas(32) double F[kPackRows * kSmallMax];  // the factors, column p at F + p np
+  alignas(32) double F[kPackRows * kPackRows];  // the factors, column p at F + p np
   alignas(32) double Y[4 * kPackRows];          // 4 right-hand sides, column c at Y + c np
   const long np = (n + 3) / 4 * 4;
-  for (long p = 0; p < n; ++p) {
-    std::copy(lu + p * ldlu, lu + p * ldlu + n, F + p * np);
-    for (long i = n; i < np; ++i) F[p * np + i] = 0.0;
+  for (long p = 0; p < np; ++p) {
+    double* col = F + p * np;
+    if (p < n) std::copy(lu + p * ldlu, lu + p * ldlu + n, col);
+    for (long i = p < n ? n : 0; i < np; ++i) col[i] = i == p ? 1.0 : 0.0;
   }
   for (long j0 = 0; j0 < nrhs; j0 += 4) {
     const long nc = std::min(4L, nrhs - j0);
-    for (long c = 0; c < 4; ++c)
-      for (long i = 0; i < np; ++i)
-        Y[c * np + i] = c < nc && i < n ? B[source_row[i] + (j0 + c) * ldb] : 0.0;
-    for (long i0 = 0; i0 < np; i0 += 4) {  // L y = P b
-      __m256d acc[4];
-      for (int c = 0; c < 4; ++c) acc[c] = _mm256_loadu_pd(Y + c * np + i0);
-      for (long p = 0; p < i0; ++p) {
-        const __m256d l = _mm256_loadu_pd(F + p * np + i0);
-        for (int c = 0; c < 4; ++c)
-          acc[c] = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + c * np + p), acc[c]);
+    for (long c = 0; c < 4; ++c) {
+      double* y = Y + c * np;
+      if (c < nc) {
+        const double* b = B + (j0 + c) * ldb;
+        for (long i = 0; i < n; ++i) y[i] = b[source_row[i]];
+        for (long i = n; i < np; ++i) y[i] = 0.0;
+      } else {
+        std::fill(y, y + np, 0.0);
       }
-      for (int c = 0; c < 4; ++c) _mm256_storeu_pd(Y + c * np + i0, acc[c]);
-      for (long r = 1; r < 4 && i0 + r < n; ++r)
-        for (long c = 0; c < 4; ++c) {
-          double t = Y[c * np + i0 + r];
-          for (long q = 0; q < r; ++q) t -= F[(i0 + q) * np + i0 + r] * Y[c * np + i0 + q];
-          Y[c * np + i0 + r] = t;
-        }
+    }
+    for (long i0 = 0; i0 < np; i0 += 4) {  // L y = P b
+      __m256d a0 = _mm256_load_pd(Y + i0), a1 = _mm256_load_pd(Y + np + i0);
+      __m256d a2 = _mm256_load_pd(Y + 2 * np + i0), a3 = _mm256_load_pd(Y + 3 * np + i0);
+      for (long p = 0; p < i0; ++p) {
+        const __m256d l = _mm256_load_pd(F + p * np + i0);
+        a0 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + p), a0);
+        a1 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + np + p), a1);
+        a2 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + 2 * np + p), a2);
+        a3 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + 3 * np + p), a3);
+      }
+      transpose_4x4(a0, a1, a2, a3);  // a_r: row i0 + r of the 4 right-hand sides
+      a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0), a0, a1);
+      a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0), a0, a2);
+      a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 1), a1, a2);
+      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0), a0, a3);
+      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 1), a1, a3);
+      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 2), a2, a3);
+      transpose_4x4(a0, a1, a2, a3);
+      _mm256_store_pd(Y + i0, a0);
+      _mm256_store_pd(Y + np + i0, a1);
+      _mm256_store_pd(Y + 2 * np + i0, a2);
+      _mm256_store_pd(Y + 3 * np + i0, a3);
     }
     for (long i0 = np - 4; i0 >= 0; i0 -= 4) {  // U x = y
-      __m256d acc[4];
-      for (int c = 0; c < 4; ++c) acc[c] = _mm256_loadu_pd(Y + c * np + i0);
-      for (long p = i0 + 4; p < n; ++p) {
-        const __m256d u = _mm256_loadu_pd(F + p * np + i0);
-        for (int c = 0; c < 4; ++c)
-          acc[c] = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + c * np + p), acc[c]);
+      __m256d a0 = _mm256_load_pd(Y + i0), a1 = _mm256_load_pd(Y + np + i0);
+      __m256d a2 = _mm256_load_pd(Y + 2 * np + i0), a3 = _mm256_load_pd(Y + 3 * np + i0);
+      for (long p = i0 + 4; p < np; ++p) {
+        const __m256d u = _mm256_load_pd(F + p * np + i0);
+        a0 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + p), a0);
+        a1 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + np + p), a1);
+        a2 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + 2 * np + p), a2);
+        a3 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + 3 * np + p), a3);
       }
-      for (int c = 0; c < 4; ++c) _mm256_storeu_pd(Y + c * np + i0, acc[c]);
-      for (long r = std::min(3L, n - 1 - i0); r >= 0; --r)
-        for (long c = 0; c < 4; ++c) {
-          double t = Y[c * np + i0 + r];
-          for (long q = r + 1; q < 4 && i0 + q < n; ++q)
-            t -= F[(i0 + q) * np + i0 + r] * Y[c * np + i0 + q];
-          Y[c * np + i0 + r] = t / F[(i0 + r) * np + i0 + r];
-        }
+      transpose_4x4(a0, a1, a2, a3);
+      a3 = _mm256_div_pd(a3, lu_entry(F, np, i0 + 3, i0 + 3));
+      a2 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 3), a3, a2), lu_entry(F, np, i0 + 2, i0 + 2));
+      a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 2), a2, a1);
+      a1 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 3), a3, a1), lu_entry(F, np, i0 + 1, i0 + 1));
+      a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 1), a1, a0);
+      a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 2), a2, a0);
+      a0 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 3), a3, a0), lu_entry(F, np, i0, i0));
+      transpose_4x4(a0, a1, a2, a3);
+      _mm256_store_pd(Y + i0, a0);
+      _mm256_store_pd(Y + np + i0, a1);
+      _mm256_store_pd(Y + 2 * np + i0, a2);
+      _mm256_store_pd(Y + 3 * np + i0, a3);
     }
     for (long c = 0; c < nc; ++c) std::copy(Y + c * np, Y + c * np + n, X + (j0 + c) * ldx);
   }
