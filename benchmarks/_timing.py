@@ -89,4 +89,13 @@ def machine_line():
         load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     except OSError:
         load = "n/a"
-    return f"cores: {os.cpu_count()}, load average (1, 5, 15 min): {load}"
+    line = f"cores: {os.cpu_count()}, load average (1, 5, 15 min): {load}"
+    try:  # which kernels mt runs on this machine (imported by the caller already)
+        import minimax_track as mt
+        info = mt.build_info()
+        blas = (f"{info['blas']['core'] or 'a BLAS'} from {info['blas']['min_size']} rows"
+                if info["blas"]["loaded"] else "none")
+        line += f"; mt kernels: {info['kernels']}, run-time BLAS: {blas}"
+    except ImportError:
+        pass
+    return line
