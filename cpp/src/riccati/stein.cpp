@@ -10,67 +10,98 @@
 namespace mt {
 
 namespace {
+// Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 144 bytes each: 0.6 MB at
+// this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
+constexpr std::size_t kCachedBlocks = 64;
+}  // namespace
 
-// A diagonal block of the quasi-triangular factor (1 x 1, or 2 x 2 for a complex pair).
-using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+// The pairs' systems K y = r (order N <= 4) by Gaussian elimination with complete pivoting
+// (as LAPACK's dlasy2 solves these small Sylvester systems), on the stack: at n ~ 14 a
+// general dynamic-size LU here was a quarter of a Riccati solve's verification (issue 14).
+// Each pair is factored once, in the constructor, and serves every solve and, transposed,
+// every adjoint solve (a verified DARE makes three). A zero pivot gives Inf/NaN, as the
+// scalar division would.
 
-// y with K y = r for order N <= 4, by Gaussian elimination with complete pivoting (as
-// LAPACK's dlasy2 solves these small Sylvester systems), on the stack: the Stein solves
-// call this once per pair of diagonal blocks, so at n ~ 14 a general dynamic-size LU here
-// was a quarter of a Riccati solve's verification (issue 14). A zero pivot gives Inf/NaN,
-// as the scalar division would.
-void solve_small(double K[4][4], double r[4], int N, double y[4]) {
-  int col[4] = {0, 1, 2, 3};
+// The factors of Mb' kron Ma - I, the matrix of Ma Y Mb - Y = R for blocks of order <= 2
+// (vec(Ma Y Mb) = (Mb' kron Ma) vec(Y)); its eigenvalues are lambda(Ma) lambda(Mb) - 1.
+SteinSolver::PairLu SteinSolver::factor_pair(const Small& Ma, const Small& Mb) {
+  PairLu f;
+  const int p = int(Ma.rows()), q = int(Mb.rows()), N = p * q;
+  f.N = N;
+  for (int b = 0; b < q; ++b)
+    for (int d = 0; d < q; ++d)
+      for (int i = 0; i < p; ++i)
+        for (int j = 0; j < p; ++j) f.K[b * p + i][d * p + j] = Mb(d, b) * Ma(i, j) - (b * p + i == d * p + j);
+  auto& K = f.K;
+  for (int k = 0; k < N; ++k) f.col[k] = k;
   for (int k = 0; k < N; ++k) {
     int pi = k, pj = k;
     double best = -1.0;
     for (int i = k; i < N; ++i)
       for (int j = k; j < N; ++j)
         if (std::abs(K[i][j]) > best) best = std::abs(K[i][j]), pi = i, pj = j;
-    if (pi != k) {
+    f.row[k] = pi;
+    if (pi != k)
       for (int j = 0; j < N; ++j) std::swap(K[k][j], K[pi][j]);
-      std::swap(r[k], r[pi]);
-    }
     if (pj != k) {
       for (int i = 0; i < N; ++i) std::swap(K[i][k], K[i][pj]);
-      std::swap(col[k], col[pj]);
+      std::swap(f.col[k], f.col[pj]);
     }
     for (int i = k + 1; i < N; ++i) {
-      const double f = K[i][k] / K[k][k];
-      for (int j = k + 1; j < N; ++j) K[i][j] -= f * K[k][j];
-      r[i] -= f * r[k];
+      K[i][k] /= K[k][k];
+      for (int j = k + 1; j < N; ++j) K[i][j] -= K[i][k] * K[k][j];
     }
   }
-  double z[4];
-  for (int k = N - 1; k >= 0; --k) {
-    double t = r[k];
-    for (int j = k + 1; j < N; ++j) t -= K[k][j] * z[j];
-    z[k] = t / K[k][k];
-  }
-  for (int k = 0; k < N; ++k) y[col[k]] = z[k];
+  return f;
 }
 
-// Y with Ma Y Mb - Y = rhs for blocks of order <= 2: vec(Ma Y Mb) = (Mb' kron Ma) vec(Y),
-// a linear system of order <= 4. Its eigenvalues are lambda(Ma) lambda(Mb) - 1 (never 0
-// when solvable()); a singular one gives Inf/NaN, as the scalar division would.
-Small small_stein(const Small& Ma, const Small& Mb, const Small& rhs) {
-  const int p = int(Ma.rows()), q = int(Mb.rows());
-  if (p == 1 && q == 1) return Small::Constant(1, 1, rhs(0, 0) / (Ma(0, 0) * Mb(0, 0) - 1.0));
-  double K[4][4], r[4], y[4];
+// Y with Ma Y Mb - Y = R (transposed: the system of K', i.e. Ma' Y Mb' - Y = R), from the
+// pair's factors P K Q = L U: K y = r is L U Q' y = P r, K' y = r is U' L' P y = Q' r.
+SteinSolver::Small SteinSolver::solve_pair(const PairLu& f, const Small& R, bool transposed) {
+  const int p = int(R.rows()), q = int(R.cols()), N = f.N;
+  const auto& K = f.K;
+  double r[4], z[4];
   for (int b = 0; b < q; ++b)
-    for (int d = 0; d < q; ++d)
-      for (int i = 0; i < p; ++i)
-        for (int j = 0; j < p; ++j) K[b * p + i][d * p + j] = Mb(d, b) * Ma(i, j) - (b * p + i == d * p + j);
-  for (int b = 0; b < q; ++b)
-    for (int i = 0; i < p; ++i) r[b * p + i] = rhs(i, b);
-  solve_small(K, r, p * q, y);
+    for (int i = 0; i < p; ++i) r[b * p + i] = R(i, b);
+  double y[4];
+  if (N == 1) {
+    y[0] = r[0] / K[0][0];
+  } else if (!transposed) {
+    for (int k = 0; k < N; ++k) std::swap(r[k], r[f.row[k]]);  // P r (the multipliers moved
+    for (int k = 0; k < N; ++k)                                  // with their rows), L w = P r
+      for (int i = k + 1; i < N; ++i) r[i] -= K[i][k] * r[k];
+    for (int k = N - 1; k >= 0; --k) {
+      double t = r[k];
+      for (int j = k + 1; j < N; ++j) t -= K[k][j] * z[j];
+      z[k] = t / K[k][k];
+    }
+    for (int k = 0; k < N; ++k) y[f.col[k]] = z[k];
+  } else {
+    for (int k = 0; k < N; ++k) {  // U' w = Q' r
+      double t = r[f.col[k]];
+      for (int j = 0; j < k; ++j) t -= K[j][k] * z[j];
+      z[k] = t / K[k][k];
+    }
+    for (int k = N - 1; k >= 0; --k)  // L' v = w
+      for (int j = k + 1; j < N; ++j) z[k] -= K[j][k] * z[j];
+    for (int k = N - 1; k >= 0; --k) std::swap(z[k], z[f.row[k]]);  // y = P' v
+    for (int k = 0; k < N; ++k) y[k] = z[k];
+  }
   Small Y(p, q);
   for (int b = 0; b < q; ++b)
     for (int i = 0; i < p; ++i) Y(i, b) = y[b * p + i];
   return Y;
 }
 
-}  // namespace
+SteinSolver::PairLu SteinSolver::factor_blocks(std::size_t bi, std::size_t bj) const {
+  const Block &a = blocks_[bi], &b = blocks_[bj];
+  return factor_pair(T_.block(a.start, a.start, a.size, a.size).transpose(),
+                     T_.block(b.start, b.start, b.size, b.size));
+}
+
+SteinSolver::PairLu SteinSolver::pair(std::size_t bi, std::size_t bj) const {
+  return pair_lu_.empty() ? factor_blocks(bi, bj) : pair_lu_[bi * blocks_.size() + bj];
+}
 
 SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
   const long n = S.rows();
@@ -105,6 +136,12 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
     throw Error(ErrorCode::kBreakdown,
                 "Stein equation is singular: the closed loop has eigenvalues with "
                 "lambda_i conj(lambda_j) = 1 (distance " + fmt(smallest) + ")");
+  const std::size_t nb = blocks_.size();
+  if (nb <= kCachedBlocks) {
+    pair_lu_.reserve(nb * nb);
+    for (std::size_t bi = 0; bi < nb; ++bi)
+      for (std::size_t bj = 0; bj < nb; ++bj) pair_lu_.push_back(factor_blocks(bi, bj));
+  }
 }
 
 Mat SteinSolver::solve(const Mat& C) const {
@@ -125,8 +162,8 @@ Mat SteinSolver::solve_schur(Mat Y) const {
   // then by row blocks i of the lower quasi-triangular T', each an order <= 4 system, the
   // solved block updating the rows below in place.
   Mat acc(n, 2);
-  for (const Block& bj : blocks_) {
-    const long c = bj.start, q = bj.size;
+  for (std::size_t j = 0; j < blocks_.size(); ++j) {
+    const long c = blocks_[j].start, q = blocks_[j].size;
     auto Yj = Y.middleCols(c, q);
     if (c > 0) {
       auto a = acc.leftCols(q);
@@ -137,9 +174,9 @@ Mat SteinSolver::solve_schur(Mat Y) const {
         if (b.size == 2) Yj.row(b.start) -= T_(b.start + 1, b.start) * a.row(b.start + 1);
     }
     const Small Tjj = T_.block(c, c, q, q);
-    for (const Block& bi : blocks_) {
-      const long r = bi.start, p = bi.size;
-      const Small Z = small_stein(T_.block(r, r, p, p).transpose(), Tjj, Yj.middleRows(r, p));
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      const long r = blocks_[i].start, p = blocks_[i].size;
+      const Small Z = solve_pair(pair(i, j), Yj.middleRows(r, p), /*transposed=*/false);
       Yj.middleRows(r, p) = Z;
       const long rest = n - r - p;
       if (rest > 0) Yj.bottomRows(rest).noalias() -= Tt_.block(r + p, r, rest, p) * (Z * Tjj);
@@ -155,8 +192,8 @@ Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
   //   T Z_j T_jj' - Z_j = C_j - T sum_{l>j} Z_l T_jl',
   // then by row blocks of the upper quasi-triangular T from the bottom.
   Mat acc(n, 2);
-  for (auto bj = blocks_.rbegin(); bj != blocks_.rend(); ++bj) {
-    const long c = bj->start, q = bj->size, k = n - c - q;
+  for (std::size_t j = blocks_.size(); j-- > 0;) {
+    const long c = blocks_[j].start, q = blocks_[j].size, k = n - c - q;
     auto Zj = Z.middleCols(c, q);
     if (k > 0) {
       auto a = acc.leftCols(q);
@@ -166,9 +203,10 @@ Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
         if (b.size == 2) Zj.row(b.start + 1) -= T_(b.start + 1, b.start) * a.row(b.start);
     }
     const Small Tjj_t = T_.block(c, c, q, q).transpose();
-    for (auto bi = blocks_.rbegin(); bi != blocks_.rend(); ++bi) {
-      const long r = bi->start, p = bi->size;
-      const Small W = small_stein(T_.block(r, r, p, p), Tjj_t, Zj.middleRows(r, p));
+    for (std::size_t i = blocks_.size(); i-- > 0;) {
+      const long r = blocks_[i].start, p = blocks_[i].size;
+      // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
+      const Small W = solve_pair(pair(i, j), Zj.middleRows(r, p), /*transposed=*/true);
       Zj.middleRows(r, p) = W;
       if (r > 0) Zj.topRows(r).noalias() -= T_.block(0, r, r, p) * (W * Tjj_t);
     }

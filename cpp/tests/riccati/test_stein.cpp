@@ -68,6 +68,16 @@ MT_TEST_MAIN {
     S *= 0.9 / rho;
     check_case(S, unsigned(n));
   }
+  // 70 real eigenvalues: more diagonal blocks than the solver keeps factors for (its pairs are
+  // then factored per use, the same arithmetic).
+  {
+    const long n = 70;
+    Mat D = random_matrix(n, 21).triangularView<Eigen::StrictlyUpper>();
+    D *= 0.3 / std::sqrt(double(n));
+    for (long i = 0; i < n; ++i) D(i, i) = -0.9 + 1.8 * double(i) / double(n - 1);
+    const Mat Qo = mt::svd(random_matrix(n, 22), Eigen::ComputeFullU).U;
+    check_case(Qo * D * Qo.transpose(), 22);
+  }
   // Only 2 x 2 blocks: rotations scaled by 0.8 and 0.95, mixed by an orthogonal similarity.
   {
     Mat D = Mat::Zero(4, 4);

@@ -45,8 +45,23 @@ class SteinSolver {
   struct Block {
     long start, size;
   };
+  // A diagonal block of T (1 x 1, or 2 x 2 for a complex pair), and the factors of one pair's
+  // order <= 4 system Mb' kron Ma - I (Ma = T_ii', Mb = T_jj) by complete pivoting.
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+  struct PairLu {
+    double K[4][4];  // L's multipliers below the diagonal, U on and above it
+    int row[4];      // step k swapped rows k and row[k]
+    int col[4];      // position k holds unknown col[k]
+    int N = 0;
+  };
+  static PairLu factor_pair(const Small& Ma, const Small& Mb);
+  /// Y of the pair's system for the right-hand side R (transposed: of its transpose).
+  static Small solve_pair(const PairLu& f, const Small& R, bool transposed);
+  PairLu factor_blocks(std::size_t i, std::size_t j) const;
+  PairLu pair(std::size_t i, std::size_t j) const;  // kept, or factored now
   Mat T_, U_, Tt_;
   std::vector<Block> blocks_;
+  std::vector<PairLu> pair_lu_;  // (i, j) at i blocks + j, when kept (stein.cpp)
   Eigen::VectorXcd lambda_;
   bool solvable_ = true;
 };
