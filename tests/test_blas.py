@@ -39,6 +39,8 @@ def _random_dare(n, seed):
     return A, rng.standard_normal((n, max(1, n // 5))), np.eye(n), np.eye(max(1, n // 5))
 
 
+@pytest.mark.skipif(mt.build_info()["kernels"] != "avx2+fma",
+                    reason="this process runs the baseline kernels already")
 def test_baseline_kernels_forced_by_the_environment_agree(tmp_path):
     # MINIMAX_TRACK_ISA=baseline (isa.hpp) runs Eigen's SSE2 products and solves instead of the
     # AVX2 + FMA kernels; the answers differ by rounding only: X to the equation's condition
@@ -48,7 +50,7 @@ def test_baseline_kernels_forced_by_the_environment_agree(tmp_path):
             "sys.path.insert(0, sys.argv[2])\n"
             "from test_blas import _random_dare\n"
             "from minimax_track.scenarios.quadrotor_spiral import design_quadrotor, paper_weights\n"
-            "X = [mt.dare(*_random_dare(n, 3))[0] for n in (5, 14, 30, 70)]\n"
+            "X = [mt.dare(*_random_dare(n, 3))[0] for n in (5, 14, 30, 60)]\n"
             "gamma = design_quadrotor(paper_weights()).gamma\n"
             "np.savez(sys.argv[1], *X, gamma=gamma, kernels=mt.build_info()['kernels'])\n")
     env = dict(os.environ, MINIMAX_TRACK_ISA="baseline")
@@ -58,7 +60,7 @@ def test_baseline_kernels_forced_by_the_environment_agree(tmp_path):
     assert out.returncode == 0, out.stderr
     got = np.load(tmp_path / "b.npz")
     assert str(got["kernels"]) == "baseline"
-    for i, n in enumerate((5, 14, 30, 70)):
+    for i, n in enumerate((5, 14, 30, 60)):
         X = mt.dare(*_random_dare(n, 3))[0]
         assert np.linalg.norm(got[f"arr_{i}"] - X) <= 1e-11 * np.linalg.norm(X), n
     from minimax_track.scenarios.quadrotor_spiral import design_quadrotor, paper_weights

@@ -104,9 +104,10 @@ def build_info():
     dict
         ``compiler``, ``eigen`` (version), ``simd`` (the instruction sets Eigen's kernels were
         compiled for), ``kernels`` (the instruction set of the core's own kernels, chosen at
-        import from the CPU: ``"avx2+fma"`` or ``"baseline"``; ``MINIMAX_TRACK_ISA=baseline``
-        in the environment before the import forces the baseline) and ``blas``: ``{"loaded", "library", "core", "min_size"}``, ``core``
-        being OpenBLAS's kernel family for this CPU (e.g. "Haswell", "SkylakeX").
+        their first use from the CPU: ``"avx2+fma"`` or ``"baseline"``;
+        ``MINIMAX_TRACK_ISA=baseline`` in the environment before the import forces the
+        baseline) and ``blas``: ``{"loaded", "library", "core", "min_size"}``, ``core`` being
+        OpenBLAS's kernel family for this CPU (e.g. "Haswell", "SkylakeX").
 
     Examples
     --------

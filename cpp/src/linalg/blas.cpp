@@ -11,7 +11,6 @@
 
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
-#include "minimax_track/linalg/isa.hpp"
 #include "minimax_track/linalg/small_kernels.hpp"
 
 namespace mt {
@@ -218,22 +217,23 @@ bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta)
 }
 
 void LuFactor::compute(const Mat& W) {
-  // Eigen's factors where the small kernels solve (they beat dgetrs up to their limit).
-  const bool small = kernel_isa() == KernelIsa::kAvx2Fma && W.rows() <= kSmallMax;
-  lapack_ = small ? nullptr : blas_backend_for(W.rows());
+  lapack_ = blas_backend_for(W.rows());
+  const int n = int(W.rows());
+  source_row_.resize(n);
   if (!lapack_) {
     eigen_lu_.compute(W);
     const auto& to = eigen_lu_.permutationP().indices();  // P B has row i of B at row to(i)
-    source_row_.resize(to.size());
-    for (int i = 0; i < int(to.size()); ++i) source_row_(to(i)) = i;
+    for (int i = 0; i < n; ++i) source_row_(to(i)) = i;
     return;
   }
   lu_ = W;
-  const int n = int(W.rows());
   pivots_.resize(n);
   norm1_ = n ? W.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
   int info = 0;  // > 0: an exact zero pivot, which pivot_ratio() reports as Inf
   lapack_->dgetrf(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+  // dgetrs swaps rows i and pivots(i) - 1 of B in turn: the same swaps on 0 .. n-1.
+  for (int i = 0; i < n; ++i) source_row_(i) = i;
+  for (int i = 0; i < n; ++i) std::swap(source_row_(i), source_row_(pivots_(i) - 1));
 }
 
 double LuFactor::pivot_ratio() const {
@@ -258,18 +258,22 @@ double LuFactor::condition_estimate() const {
 }
 
 void LuFactor::solve(const Mat& B, Mat& X) const {
+  // Either factorisation (LAPACK and Eigen store L and U alike) goes to the small kernels'
+  // solve when they take its size: they beat dgetrs and Eigen's triangular solves there.
+  const Mat& factors = lapack_ ? lu_ : eigen_lu_.matrixLU();
+  const long n = factors.rows();
+  X.resize(n, B.cols());
+  if (small_lu_solve(n, factors.data(), std::max<long>(1, n), source_row_.data(), B.cols(),
+                     B.data(), std::max<long>(1, B.rows()), X.data(), std::max<long>(1, n)))
+    return;
   if (!lapack_) {
-    const long n = eigen_lu_.rows();
-    X.resize(n, B.cols());
-    if (!small_lu_solve(n, eigen_lu_.matrixLU().data(), n, source_row_.data(), B.cols(), B.data(),
-                        std::max<long>(1, B.rows()), X.data(), std::max<long>(1, n)))
-      X = eigen_lu_.solve(B);
+    X = eigen_lu_.solve(B);
     return;
   }
   X = B;
-  const int n = int(lu_.rows()), nrhs = int(B.cols());
+  const int in = int(n), nrhs = int(B.cols());
   int info = 0;
-  lapack_->dgetrs("N", &n, &nrhs, lu_.data(), &n, pivots_.data(), X.data(), &n, &info);
+  lapack_->dgetrs("N", &in, &nrhs, lu_.data(), &in, pivots_.data(), X.data(), &in, &info);
 }
 
 }  // namespace mt

@@ -1,3 +1,5 @@
+// The AVX2 + FMA small dense kernels (small_kernels.hpp): each compiled with a target
+// attribute inside this baseline x86-64 build, and used only when isa.hpp chose them.
 #include "minimax_track/linalg/small_kernels.hpp"
 
 #include <algorithm>
@@ -229,6 +231,7 @@ bool small_gemm(long m, long n, long k, const double* A, long lda, bool transpos
   if (kernel_isa() != KernelIsa::kAvx2Fma || m > kSmallMax || n > kSmallMax ||
       k > kSmallMax)
     return false;
+  if (m == 0 || n == 0) return true;  // nothing to write (and A, B, C may be null)
   small_gemm_avx2(m, n, k, A, lda, transpose_a, B, ldb, transpose_b, C, ldc, accumulate);
   return true;
 #else
@@ -242,6 +245,7 @@ bool small_lu_solve(long n, const double* lu, long ldlu, const int* source_row, 
                     const double* B, long ldb, double* X, long ldx) {
 #if defined(MT_HAVE_SMALL_KERNELS)
   if (kernel_isa() != KernelIsa::kAvx2Fma || n > kSmallMax) return false;
+  if (n == 0 || nrhs == 0) return true;  // nothing to write (and the pointers may be null)
   small_lu_solve_avx2(n, lu, ldlu, source_row, nrhs, B, ldb, X, ldx);
   return true;
 #else

@@ -10,8 +10,8 @@
 namespace mt {
 
 namespace {
-// Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 144 bytes each: 0.6 MB at
-// this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
+// Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 168 bytes each: 0.69 MB
+// at this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
 constexpr std::size_t kCachedBlocks = 64;
 }  // namespace
 

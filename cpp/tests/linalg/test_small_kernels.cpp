@@ -64,11 +64,12 @@ MT_TEST_MAIN {
         if ((m * 7 + n * 3 + k) % 3 != 0 && m != 14) continue;  // a third of them, all at 14
         for (int variant = 0; variant < 8; ++variant) {
           const bool ta = variant & 1, tb = variant & 2, acc = variant & 4;
-          if (avx2) CHECK(product_ok(m, n, k, ta, tb, acc, gen));
+          if (!avx2) continue;  // the kernels decline; checked below
+          CHECK(product_ok(m, n, k, ta, tb, acc, gen));
           ++checked;
         }
       }
-  CHECK(checked > 500);
+  CHECK(!avx2 || checked > 500);  // the sampling above kept enough cases
 
   // Beyond kSmallMax (or with the baseline kernels) they decline and write nothing.
   {
@@ -103,6 +104,10 @@ MT_TEST_MAIN {
     }
   }
   CHECK(!mt::small_lu_solve(mt::kSmallMax + 1, nullptr, 1, nullptr, 0, nullptr, 1, nullptr, 1));
+  // Nothing to solve: taken (with AVX2) without touching the null pointers.
+  CHECK(mt::small_lu_solve(0, nullptr, 1, nullptr, 3, nullptr, 1, nullptr, 1) == avx2);
+  CHECK(mt::small_lu_solve(5, nullptr, 5, nullptr, 0, nullptr, 5, nullptr, 5) == avx2);
+  CHECK(mt::small_gemm(0, 4, 3, nullptr, 1, false, nullptr, 3, false, nullptr, 1, false) == avx2);
 
   // Through the core's entry points: gemm / gemm_add and LuFactor (which use the kernels
   // when they take the sizes).
@@ -113,6 +118,17 @@ MT_TEST_MAIN {
     CHECK((C - A.transpose() * B).norm() <= 20 * kEps * A.norm() * B.norm());
     mt::gemm_add(A, true, B, false, C);
     CHECK((C - 2.0 * A.transpose() * B).norm() <= 40 * kEps * A.norm() * B.norm());
+    // Factors stored with a leading dimension beyond n.
+    const Mat Wp = mt_test::gaussian(17, 13, gen);
+    Eigen::PartialPivLU<Mat> lu13(Wp.topRows(13));
+    Mat stored = Mat::Zero(17, 13);
+    stored.topRows(13) = lu13.matrixLU();
+    Eigen::VectorXi source(13);
+    for (int i = 0; i < 13; ++i) source(lu13.permutationP().indices()(i)) = i;
+    const Mat R13 = mt_test::gaussian(13, 5, gen);
+    Mat X13(13, 5);
+    if (mt::small_lu_solve(13, stored.data(), 17, source.data(), 5, R13.data(), 13, X13.data(), 13))
+      CHECK((Wp.topRows(13) * X13 - R13).norm() <= 8.0 * 13 * kEps * Wp.norm() * X13.norm());
     const Mat W = mt_test::gaussian(14, 14, gen), R = mt_test::gaussian(14, 28, gen);
     mt::LuFactor f;
     f.compute(W);

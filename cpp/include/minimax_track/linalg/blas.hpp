@@ -70,8 +70,8 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 /// Preconditions: F and E square, of one size.
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
 /// An LU factorization with partial pivoting of a square matrix, by LAPACK's dgetrf when
-/// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU (whose
-/// solves go to small_kernels.hpp's AVX2 kernel when it takes them).
+/// the BLAS is loaded and the matrix is large enough, else Eigen's PartialPivLU; the solves
+/// of either go to small_kernels.hpp's AVX2 kernel when it takes their size.
 class LuFactor {
  public:
   /// Factors W (copied). Preconditions: W square.
@@ -89,7 +89,7 @@ class LuFactor {
   Eigen::VectorXi pivots_;                // dgetrf's pivots (lapack_)
   double norm1_ = 0.0;                    // ||W||_1, for dgecon (lapack_)
   Eigen::PartialPivLU<Mat> eigen_lu_;     // otherwise
-  Eigen::VectorXi source_row_;            // row i of P B is row source_row_(i) of B (Eigen's)
+  Eigen::VectorXi source_row_;            // row i of P B is row source_row_(i) of B
 };
 
 }  // namespace mt

@@ -5,9 +5,9 @@
 // The core is compiled for baseline x86-64 so that one binary runs on every x86-64 CPU; the
 // kernels that matter most at small sizes are compiled a second time for AVX2 + FMA (GCC and
 // Clang target attributes) and used when the CPU has both. MINIMAX_TRACK_ISA=baseline in the
-// environment, read at the first use, forces the baseline kernels (for debugging, and to
-// compare the variants: their results agree to rounding, as FMA rounds once per
-// multiply-add).
+// environment, read at the first use (any other value: the CPU decides), forces the baseline
+// kernels, for debugging and to compare the variants: their results agree to rounding (FMA
+// rounds once per multiply-add).
 #pragma once
 
 namespace mt {

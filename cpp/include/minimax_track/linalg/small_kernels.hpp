@@ -12,8 +12,8 @@
 
 namespace mt {
 
-/// Largest dimension the kernels take: their padded copies (rows rounded up to 4) then stay
-/// within 34 KB, the first-level cache.
+/// Largest dimension the kernels take: their padded copies (rows rounded up to 4) then take
+/// at most 34 KB of stack, about a first-level cache.
 constexpr long kSmallMax = 64;
 
 /// C = op(A) op(B) (or C += op(A) op(B) when `accumulate`) for column-major A, B, C with
