@@ -37,6 +37,18 @@ constexpr double kAmbiguity = 100.0;
 // Newton steps at most (each at least halves the residual when accepted).
 constexpr int kMaxRefinements = 3;
 
+// (I + G X)^-1 A: the closed loop of the doubling form (A_k with X = H_k), through the
+// small kernels or the BLAS (linalg/blas.hpp) like the doubling's own products.
+Mat closed_loop_from(const Mat& A, const Mat& G, const Mat& X) {
+  Mat W, S;
+  gemm(G, false, X, false, W);
+  W.diagonal().array() += 1.0;
+  LuFactor lu;
+  lu.compute(W);
+  lu.solve(A, S);
+  return S;
+}
+
 void check_nonempty(const Mat& A) {
   if (A.rows() == 0)
     throw Error(ErrorCode::kShape, "A is 0 x 0: a Riccati equation needs at least one state");
@@ -114,10 +126,8 @@ double SdaIteration::stability_bound(int doublings) const {
   // rounding: the error of X is amplified by ||G_k||, which grows without bound when a
   // unit-circle mode is not excited. Beyond kMaxGainGrowth the bound proves nothing.
   constexpr double kMaxGainGrowth = 1e4;
-  const long n = A_.rows();
   if (!(G_.norm() * H_.norm() <= kMaxGainGrowth)) return INFINITY;
-  Mat W = Mat::Identity(n, n) + G_ * H_;
-  double f = W.partialPivLu().solve(A_).norm();
+  const double f = closed_loop_from(A_, G_, H_).norm();
   if (!(f <= 0.5)) return INFINITY;
   // Repeated squaring perturbs log |lambda| by a few eps, so a bound this close to 1 could
   // be a unit-modulus mode rounded inwards: it proves nothing.
@@ -127,9 +137,10 @@ double SdaIteration::stability_bound(int doublings) const {
 }
 
 double dare_residual(const Mat& A, const Mat& G, const Mat& H, const Mat& X) {
-  const long n = A.rows();
-  Mat W = Mat::Identity(n, n) + G * X;
-  Mat T = A.transpose() * X * W.partialPivLu().solve(A);
+  const Mat S = closed_loop_from(A, G, X);
+  Mat AX, T;
+  gemm(A, true, X, false, AX);
+  gemm(AX, false, S, false, T);
   double denom = H.norm() + T.norm();
   if (denom == 0.0) denom = 1.0;
   double r = (X - T - H).norm() / denom;
@@ -212,7 +223,7 @@ DareResult solve_dare_sda(const Mat& A, const Mat& G, const Mat& H, const DareOp
   if (!(res.residual <= opt.residual_tol))
     throw Error(ErrorCode::kNotVerified, "Riccati solution failed verification: relative residual " +
                                              fmt(res.residual) + " > " + fmt(opt.residual_tol));
-  Mat Ac = (Mat::Identity(n, n) + G * res.X).partialPivLu().solve(A);
+  const Mat Ac = closed_loop_from(A, G, res.X);
   StabilityCheck st = closed_loop_stability(Ac, res.closed_loop_radius);
   res.closed_loop_radius = st.radius;
   res.stabilizing = st.stable;
