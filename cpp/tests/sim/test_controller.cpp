@@ -3,6 +3,7 @@
 // allocates (counted by interposing malloc, which Eigen uses, and operator new).
 #include "asan.hpp"
 #include "check.hpp"
+#include "support.hpp"
 #include <atomic>
 #include <cmath>
 #include <vector>
@@ -72,16 +73,8 @@ using mt::Vec;
 
 static mt::Plant make_plant() {
   std::srand(7);
-  mt::Plant p;
-  const long n = 4, m = 2, nd = 2, r = 2, pm = 3, nv = 3;
-  p.A = 0.3 * Mat::Random(n, n);  // any A: the checks are algebraic, not about stability
-  p.B = Mat::Random(n, m);
-  p.G = Mat::Random(n, nd);
-  p.Cr = Mat::Random(r, n);
-  p.C = Mat::Random(pm, n);
-  p.H = Mat::Random(pm, nd);
-  p.V = Mat::Identity(pm, nv);
-  return p;
+  const Mat A = 0.3 * Mat::Random(4, 4);  // any A: the checks are algebraic, not about stability
+  return mt_test::plant_with_random_maps(A, 2, 2, 2, 3, 3);
 }
 
 MT_TEST_MAIN {

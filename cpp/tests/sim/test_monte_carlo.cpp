@@ -10,20 +10,15 @@
 #include "check.hpp"
 #include "minimax_track/sim/monte_carlo.hpp"
 #include "minimax_track/sim/simulate.hpp"
+#include "support.hpp"
 
 using mt::Mat;
 
 MT_TEST_MAIN {
   const long n = 37, m = 3, nd = 2, p = 9, r = 2;
   std::srand(7);
-  mt::Plant plant;
-  plant.A = 0.9 * Mat::Identity(n, n) + 0.01 * Mat::Random(n, n);
-  plant.B = Mat::Random(n, m);
-  plant.G = Mat::Random(n, nd);
-  plant.Cr = Mat::Random(r, n);
-  plant.C = Mat::Random(p, n);
-  plant.H = Mat::Random(p, nd);
-  plant.V = Mat::Identity(p, p);
+  const Mat A = 0.9 * Mat::Identity(n, n) + 0.01 * Mat::Random(n, n);
+  const mt::Plant plant = mt_test::plant_with_random_maps(A, m, nd, r, p, p);
   // Small gains keep the 30 steps bounded; bit-identity needs no more.
   const mt::ControllerGains gains = mt::make_controller_gains(
       plant, 0.01 * Mat::Random(m, n), 0.1 * Mat::Random(m, r), 0.1 * Mat::Random(m, r),
