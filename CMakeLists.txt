@@ -126,6 +126,18 @@ if(MT_SANITIZE)
   target_link_options(minimax_track_core PUBLIC ${MT_SANITIZE_FLAGS})
 endif()
 
+# Code that only converts and calls the core (the bindings) or checks it (the C++ tests)
+# compiles at -O1 in Release: the numbers come from the core, which stays at -O3, and -O1
+# takes about a fifth less compile time (measured side by side: bindings 45 s against 57 s,
+# the tests' first batch 36 s against 46 s) with the same call overhead (mt.dlqr on a 2 x 2
+# system 14.8 us against 14.7 us; sigma_max_response at 200k frequencies, whose conversions
+# dominate, 82-86 ms against 87-120 ms). GCC and Clang take the last -O on the line.
+function(mt_light_optimisation target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+endfunction()
+
 if(MT_BUILD_PYTHON)
   # No LTO for _core (pybind11 adds -flto when this is undefined): the bindings only convert
   # and call the core, which is a plain static library, so LTO bought nothing but a 30 s link.
@@ -142,6 +154,7 @@ if(MT_BUILD_PYTHON)
   # instantiated their casters again (measured: 186 s of compile CPU file by file, 41 s as
   # one source). Each file names its registration after itself (registry.hpp).
   set_target_properties(_core PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
+  mt_light_optimisation(_core)
   install(TARGETS _core LIBRARY DESTINATION minimax_track)
 endif()
 
@@ -166,6 +179,7 @@ if(MT_BUILD_TESTS)
       add_executable(${runner} ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/runner.cpp ${src})
       target_include_directories(${runner} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
       target_link_libraries(${runner} PRIVATE minimax_track_core)
+      mt_light_optimisation(${runner})
     else()
       set(runner mt_cpp_tests)
       list(APPEND shared_tests ${src})
@@ -177,6 +191,7 @@ if(MT_BUILD_TESTS)
   add_executable(mt_cpp_tests ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/runner.cpp ${shared_tests})
   target_include_directories(mt_cpp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
   target_link_libraries(mt_cpp_tests PRIVATE minimax_track_core)
+  mt_light_optimisation(mt_cpp_tests)
   set_target_properties(mt_cpp_tests PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD}
                         UNITY_BUILD_BATCH_SIZE ${batch})
   # The C++ examples build and run with the tests, so that they stay true.
