@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
@@ -37,16 +38,16 @@ StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identit
   if (!(c.radius < 1.0) || !stein.solvable()) return c;
   // U'(-I)U = -I: the equation starts in the Schur basis; one change of basis back.
   Mat Y = stein.solve_schur(-Mat::Identity(n, n));
-  const Mat& U = stein.schur_vectors();
-  Mat W = U * Y * U.transpose();
+  Mat W = stein.to_original(Y);
   W = 0.5 * (W + W.transpose()).eval();
   if (identity_solution) *identity_solution = std::move(Y);
-  Mat E = S.transpose() * W * S - W;
+  // The products by gemm (the small kernels or the BLAS): O(n^3), like the solve itself.
+  Mat E = matmul(matmul(S, true, W, false), false, S, false) - W;
   E.diagonal().array() += 1.0;
   // Rounding of forming E, entrywise: |fl(S'WS) - S'WS| <= gamma |S'| |W| |S|.
   const Mat Sa = S.cwiseAbs();
   const double wn = W.norm();
-  const double rounding = (Sa.transpose() * W.cwiseAbs() * Sa).norm() + wn;
+  const double rounding = matmul(matmul(Sa, true, W.cwiseAbs(), false), false, Sa, false).norm() + wn;
   const double err = E.norm() + 16.0 * double(n + 1) * eps * rounding;
   Eigen::LLT<Mat> llt(W);
   if (!(err < 1.0) || llt.info() != Eigen::Success || !std::isfinite(wn)) return c;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "minimax_track/linalg/blas.hpp"
+
 namespace mt {
 
 namespace {
@@ -44,7 +46,7 @@ double dare_condition(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
   if (nx == 0.0) return 1.0;
   const double inv = stein_inverse_norm(stein, A.rows(), identity_solution);
   const double nk = ev.K.size() ? ev.K.norm() : 0.0;
-  const double xac = (X * ev.Ac).norm();
+  const double xac = matmul(X, false, ev.Ac, false).norm();
   const double data = Q.norm() + nk * nk * (R.size() ? R.norm() : 0.0) +
                       2.0 * xac * (A.norm() + nk * (B.size() ? B.norm() : 0.0));
   return std::max(1.0, inv * data / nx);

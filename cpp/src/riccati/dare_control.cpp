@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
 namespace mt {
@@ -10,10 +11,11 @@ namespace mt {
 DareEvaluation evaluate_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
                              const Mat& S, const Mat& X) {
   DareEvaluation ev;
-  const Mat XA = X * A, XB = X * B;
-  Mat N = B.transpose() * XA;  // B'XA + S'
+  // The products by gemm (the small kernels or the BLAS, linalg/blas.hpp).
+  const Mat XA = matmul(X, false, A, false), XB = matmul(X, false, B, false);
+  Mat N = matmul(B, true, XA, false);  // B'XA + S'
   if (S.size()) N += S.transpose();
-  Mat Rg = R + B.transpose() * XB;
+  Mat Rg = R + matmul(B, true, XB, false);
   Rg = 0.5 * (Rg + Rg.transpose()).eval();
   Eigen::PartialPivLU<Mat> lu(Rg);
   const double rc = Rg.size() ? lu.rcond() : 1.0;
@@ -23,9 +25,9 @@ DareEvaluation evaluate_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat
     return ev;
   }
   ev.K = Rg.size() ? Mat(lu.solve(N)) : Mat::Zero(0, A.cols());
-  ev.Ac = A - B * ev.K;
-  const Mat AXA = A.transpose() * XA;
-  const Mat NK = N.transpose() * ev.K;
+  ev.Ac = A - matmul(B, false, ev.K, false);
+  const Mat AXA = matmul(A, true, XA, false);
+  const Mat NK = matmul(N, true, ev.K, false);
   ev.residual_matrix = AXA - NK + Q - X;
   ev.residual_matrix = 0.5 * (ev.residual_matrix + ev.residual_matrix.transpose()).eval();
   double denom = Q.norm() + AXA.norm() + NK.norm();

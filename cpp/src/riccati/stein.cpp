@@ -146,12 +146,20 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
 
 Mat SteinSolver::solve(const Mat& C) const {
   if (T_.rows() == 0) return Mat(0, 0);
-  return U_ * solve_schur(U_.transpose() * C * U_) * U_.transpose();
+  return to_original(solve_schur(to_schur(C)));
 }
 
 Mat SteinSolver::solve_adjoint(const Mat& C) const {
   if (T_.rows() == 0) return Mat(0, 0);
-  return U_ * solve_adjoint_schur(U_.transpose() * C * U_) * U_.transpose();
+  return to_original(solve_adjoint_schur(to_schur(C)));
+}
+
+Mat SteinSolver::to_schur(const Mat& C) const {
+  return matmul(matmul(U_, true, C, false), false, U_, false);
+}
+
+Mat SteinSolver::to_original(const Mat& Y) const {
+  return matmul(matmul(U_, false, Y, false), false, U_, true);
 }
 
 Mat SteinSolver::solve_schur(Mat Y) const {

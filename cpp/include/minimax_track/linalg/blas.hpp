@@ -51,6 +51,14 @@ void gemm(const MatView& A, bool transpose_a, const MatView& B, bool transpose_b
 /// C += op(A) op(B), as gemm. Preconditions: C already has the product's shape.
 void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpose_b, Mat& C);
 
+/// op(A) op(B) as a new matrix, by gemm: for the verification's products, which Eigen's
+/// own (SSE2) kernels made a tenth of a Riccati solve at n = 100.
+inline Mat matmul(const MatView& A, bool transpose_a, const MatView& B, bool transpose_b) {
+  Mat C;
+  gemm(A, transpose_a, B, transpose_b, C);
+  return C;
+}
+
 /// The real Schur form S = U T U' (U orthogonal, T quasi-triangular with 2 x 2 diagonal
 /// blocks for complex pairs), by LAPACK's dgees (multishift QR) when the BLAS is loaded and
 /// S has at least min_size rows, else Eigen's RealSchur. Returns false when the QR iteration

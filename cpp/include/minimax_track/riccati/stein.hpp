@@ -36,6 +36,9 @@ class SteinSolver {
   /// callers that only need norms (orthogonally invariant) or chain solves.
   Mat solve_schur(Mat C) const;
   Mat solve_adjoint_schur(Mat C) const;
+  /// The change of basis of those equations: U'CU, and back U Y U' (by gemm).
+  Mat to_schur(const Mat& C) const;
+  Mat to_original(const Mat& Y) const;
   /// The orthogonal factor U of the Schur form.
   const Mat& schur_vectors() const { return U_; }
   /// Eigenvalues of S (of the Schur form's diagonal blocks).
