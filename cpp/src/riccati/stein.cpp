@@ -13,6 +13,13 @@ namespace {
 // Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 168 bytes each: 0.69 MB
 // at this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
 constexpr std::size_t kCachedBlocks = 64;
+
+// y += alpha x over len entries: the sweeps' updates as plain loops over contiguous column
+// segments. As Eigen products of dynamic size, each (rest x 2) x (2 x 1) update went to
+// Eigen's GEMM with its packing (at n = 100 that was most of a solve).
+inline void stein_axpy(double* y, const double* x, double alpha, long len) {
+  for (long k = 0; k < len; ++k) y[k] += alpha * x[k];
+}
 }  // namespace
 
 // The pairs' systems K y = r (order N <= 4) by Gaussian elimination with complete pivoting
@@ -175,8 +182,12 @@ Mat SteinSolver::solve_schur(Mat Y) const {
     auto Yj = Y.middleCols(c, q);
     if (c > 0) {
       auto a = acc.leftCols(q);
-      a.noalias() = Y.leftCols(c) * T_.block(0, c, c, q);
-      Yj.noalias() -= Tt_.triangularView<Eigen::Lower>() * a;
+      a.setZero();  // a = Y(:, 0:c) T(0:c, c:c+q)
+      for (long b = 0; b < q; ++b)
+        for (long l = 0; l < c; ++l) stein_axpy(&acc(0, b), &Y(0, l), T_(l, c + b), n);
+      // Y_j -= tril(T') a, by the columns of T' (rows l..n of column l)
+      for (long b = 0; b < q; ++b)
+        for (long l = 0; l < n; ++l) stein_axpy(&Y(l, c + b), &Tt_(l, l), -acc(l, b), n - l);
       // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
       for (const Block& b : blocks_)
         if (b.size == 2) Yj.row(b.start) -= T_(b.start + 1, b.start) * a.row(b.start + 1);
@@ -187,7 +198,12 @@ Mat SteinSolver::solve_schur(Mat Y) const {
       const Small Z = solve_pair(pair(i, j), Yj.middleRows(r, p), /*transposed=*/false);
       Yj.middleRows(r, p) = Z;
       const long rest = n - r - p;
-      if (rest > 0) Yj.bottomRows(rest).noalias() -= Tt_.block(r + p, r, rest, p) * (Z * Tjj);
+      if (rest > 0) {  // the rows below: Y_j(r+p:, :) -= T'(r+p:, r:r+p) Z T_jj
+        const Small ZT = Z * Tjj;
+        for (long b = 0; b < q; ++b)
+          for (long e = 0; e < p; ++e)
+            stein_axpy(&Y(r + p, c + b), &Tt_(r + p, r + e), -ZT(e, b), rest);
+      }
     }
   }
   return Y;
@@ -205,8 +221,12 @@ Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
     auto Zj = Z.middleCols(c, q);
     if (k > 0) {
       auto a = acc.leftCols(q);
-      a.noalias() = Z.rightCols(k) * T_.block(c, c + q, q, k).transpose();
-      Zj.noalias() -= T_.triangularView<Eigen::Upper>() * a;
+      a.setZero();  // a = Z(:, c+q:n) T(c:c+q, c+q:n)'
+      for (long b = 0; b < q; ++b)
+        for (long l = c + q; l < n; ++l) stein_axpy(&acc(0, b), &Z(0, l), T_(c + b, l), n);
+      // Z_j -= triu(T) a, by the columns of T (rows 0..l of column l)
+      for (long b = 0; b < q; ++b)
+        for (long l = 0; l < n; ++l) stein_axpy(&Z(0, c + b), &T_(0, l), -acc(l, b), l + 1);
       for (const Block& b : blocks_)
         if (b.size == 2) Zj.row(b.start + 1) -= T_(b.start + 1, b.start) * a.row(b.start);
     }
@@ -216,7 +236,11 @@ Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
       // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
       const Small W = solve_pair(pair(i, j), Zj.middleRows(r, p), /*transposed=*/true);
       Zj.middleRows(r, p) = W;
-      if (r > 0) Zj.topRows(r).noalias() -= T_.block(0, r, r, p) * (W * Tjj_t);
+      if (r > 0) {  // the rows above: Z_j(0:r, :) -= T(0:r, r:r+p) W T_jj'
+        const Small WT = W * Tjj_t;
+        for (long b = 0; b < q; ++b)
+          for (long e = 0; e < p; ++e) stein_axpy(&Z(0, c + b), &T_(0, r + e), -WT(e, b), r);
+      }
     }
   }
   return Z;
