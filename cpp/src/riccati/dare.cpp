@@ -19,7 +19,13 @@ namespace mt {
 
 namespace {
 
-void symmetrize(Mat& X) { X = 0.5 * (X + X.transpose()).eval(); }
+// X <- (X + X') / 2 in place, each pair once: the same numbers as the expression with a
+// temporary (addition commutes; 0.5 (x + x) = x), without its allocation and copy.
+void symmetrize(Mat& X) {
+  const long n = X.rows();
+  for (long j = 0; j < n; ++j)
+    for (long i = j + 1; i < n; ++i) X(i, j) = X(j, i) = 0.5 * (X(i, j) + X(j, i));
+}
 
 // Doubling forms G = B R^-1 B', which loses about log10 cond(R) digits: above this the
 // Schur method on the extended pencil (which never inverts R) is used instead.
