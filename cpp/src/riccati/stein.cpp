@@ -13,6 +13,10 @@ namespace {
 // Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 168 bytes each: 0.69 MB
 // at this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
 constexpr std::size_t kCachedBlocks = 64;
+// Ranges of at most this many rows and columns are swept block by block; larger ones are
+// split in halves whose coupling is a matrix product (gemm). At and below it (the quadrotor's
+// n = 14) the solve is the plain sweep.
+constexpr long kSweepRows = 32;
 
 // y += alpha x over len entries: the sweeps' updates as plain loops over contiguous column
 // segments. As Eigen products of dynamic size, each (rest x 2) x (2 x 1) update went to
@@ -169,36 +173,119 @@ Mat SteinSolver::to_original(const Mat& Y) const {
   return matmul(matmul(U_, false, Y, false), false, U_, true);
 }
 
+std::size_t SteinSolver::middle_block(std::size_t b0, std::size_t b1) const {
+  // The block boundary nearest the middle of the rows of [b0, b1), strictly inside.
+  const long half = (blocks_[b0].start + end_of(b1)) / 2;
+  std::size_t m = b0 + 1;
+  while (m + 1 < b1 && blocks_[m].start < half) ++m;
+  return m;
+}
+
 Mat SteinSolver::solve_schur(Mat Y) const {
-  const long n = T_.rows();
-  if (n == 0) return Mat(0, 0);
-  // T'YT - Y = C by column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
-  //   T' Y_j T_jj - Y_j = C_j - T' sum_{l<j} Y_l T_lj,
-  // then by row blocks i of the lower quasi-triangular T', each an order <= 4 system, the
+  if (T_.rows() == 0) return Mat(0, 0);
+  solve_range(Y, 0, blocks_.size(), 0, blocks_.size());
+  return Y;
+}
+
+Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
+  if (T_.rows() == 0) return Mat(0, 0);
+  solve_adjoint_range(Z, 0, blocks_.size(), 0, blocks_.size());
+  return Z;
+}
+
+// T_aa' Y T_bb - Y = C on the rows a and columns b (T_aa' is lower quasi-triangular):
+//   columns split, b = (1, 2):  T_aa' Y_1 T_11 - Y_1 = C_1, then
+//                               T_aa' Y_2 T_22 - Y_2 = C_2 - T_aa' (Y_1 T_12);
+//   rows split, a = (1, 2):     T_11' Y_1 T_bb - Y_1 = C_1, then
+//                               T_22' Y_2 T_bb - Y_2 = C_2 - T_12' (Y_1 T_bb).
+// The products run in gemm (T's zeros below the diagonal included: twice the flops of a
+// triangular product, at the kernels' speed rather than an axpy's).
+void SteinSolver::solve_range(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
+                              std::size_t b1) const {
+  const long r0 = blocks_[a0].start, m = end_of(a1) - r0;
+  const long c0 = blocks_[b0].start, k = end_of(b1) - c0;
+  if (std::max(m, k) <= kSweepRows || (a1 - a0 < 2 && b1 - b0 < 2)) return sweep(Y, a0, a1, b0, b1);
+  Mat W, V;
+  if (k >= m && b1 - b0 >= 2) {
+    const std::size_t bm = middle_block(b0, b1);
+    const long c1 = blocks_[bm].start, k1 = c1 - c0, k2 = end_of(b1) - c1;
+    solve_range(Y, a0, a1, b0, bm);
+    gemm(Y.block(r0, c0, m, k1), false, T_.block(c0, c1, k1, k2), false, W);
+    gemm(T_.block(r0, r0, m, m), true, W, false, V);
+    Y.block(r0, c1, m, k2) -= V;
+    solve_range(Y, a0, a1, bm, b1);
+  } else {
+    const std::size_t am = middle_block(a0, a1);
+    const long r1 = blocks_[am].start, m1 = r1 - r0, m2 = end_of(a1) - r1;
+    solve_range(Y, a0, am, b0, b1);
+    gemm(Y.block(r0, c0, m1, k), false, T_.block(c0, c0, k, k), false, W);
+    gemm(T_.block(r0, r1, m1, m2), true, W, false, V);
+    Y.block(r1, c0, m2, k) -= V;
+    solve_range(Y, am, a1, b0, b1);
+  }
+}
+
+// T_aa Z T_bb' - Z = C (T_aa upper quasi-triangular), the mirror image: the last half first,
+//   columns split:  T_aa Z_2 T_22' - Z_2 = C_2, then T_aa Z_1 T_11' - Z_1 = C_1 - T_aa (Z_2 T_12');
+//   rows split:     T_22 Z_2 T_bb' - Z_2 = C_2, then T_11 Z_1 T_bb' - Z_1 = C_1 - T_12 (Z_2 T_bb').
+void SteinSolver::solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
+                                      std::size_t b1) const {
+  const long r0 = blocks_[a0].start, m = end_of(a1) - r0;
+  const long c0 = blocks_[b0].start, k = end_of(b1) - c0;
+  if (std::max(m, k) <= kSweepRows || (a1 - a0 < 2 && b1 - b0 < 2))
+    return sweep_adjoint(Z, a0, a1, b0, b1);
+  Mat W, V;
+  if (k >= m && b1 - b0 >= 2) {
+    const std::size_t bm = middle_block(b0, b1);
+    const long c1 = blocks_[bm].start, k1 = c1 - c0, k2 = end_of(b1) - c1;
+    solve_adjoint_range(Z, a0, a1, bm, b1);
+    gemm(Z.block(r0, c1, m, k2), false, T_.block(c0, c1, k1, k2), true, W);
+    gemm(T_.block(r0, r0, m, m), false, W, false, V);
+    Z.block(r0, c0, m, k1) -= V;
+    solve_adjoint_range(Z, a0, a1, b0, bm);
+  } else {
+    const std::size_t am = middle_block(a0, a1);
+    const long r1 = blocks_[am].start, m1 = r1 - r0, m2 = end_of(a1) - r1;
+    solve_adjoint_range(Z, am, a1, b0, b1);
+    gemm(Z.block(r1, c0, m2, k), false, T_.block(c0, c0, k, k), true, W);
+    gemm(T_.block(r0, r1, m1, m2), false, W, false, V);
+    Z.block(r0, c0, m1, k) -= V;
+    solve_adjoint_range(Z, a0, am, b0, b1);
+  }
+}
+
+void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
+                        std::size_t b1) const {
+  // By column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
+  //   T_aa' Y_j T_jj - Y_j = C_j - T_aa' sum_{l<j} Y_l T_lj,
+  // then by row blocks i of the lower quasi-triangular T_aa', each an order <= 4 system, the
   // solved block updating the rows below in place.
-  Mat acc(n, 2);
-  for (std::size_t j = 0; j < blocks_.size(); ++j) {
+  const long r0 = blocks_[a0].start, r1 = end_of(a1), m = r1 - r0, c0 = blocks_[b0].start;
+  Mat acc(m, 2);
+  for (std::size_t j = b0; j < b1; ++j) {
     const long c = blocks_[j].start, q = blocks_[j].size;
-    auto Yj = Y.middleCols(c, q);
-    if (c > 0) {
+    if (c > c0) {
       auto a = acc.leftCols(q);
-      a.setZero();  // a = Y(:, 0:c) T(0:c, c:c+q)
+      a.setZero();  // a = Y(a, c0:c) T(c0:c, c:c+q)
       for (long b = 0; b < q; ++b)
-        for (long l = 0; l < c; ++l) stein_axpy(&acc(0, b), &Y(0, l), T_(l, c + b), n);
-      // Y_j -= tril(T') a, by the columns of T' (rows l..n of column l)
+        for (long l = c0; l < c; ++l) stein_axpy(&acc(0, b), &Y(r0, l), T_(l, c + b), m);
+      // Y_j -= tril(T_aa') a, by the columns of T' (rows l..r1 of column l)
       for (long b = 0; b < q; ++b)
-        for (long l = 0; l < n; ++l) stein_axpy(&Y(l, c + b), &Tt_(l, l), -acc(l, b), n - l);
+        for (long l = r0; l < r1; ++l) stein_axpy(&Y(l, c + b), &Tt_(l, l), -acc(l - r0, b), r1 - l);
       // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
-      for (const Block& b : blocks_)
-        if (b.size == 2) Yj.row(b.start) -= T_(b.start + 1, b.start) * a.row(b.start + 1);
+      for (std::size_t i = a0; i < a1; ++i) {
+        const long s = blocks_[i].start;
+        if (blocks_[i].size == 2)
+          for (long b = 0; b < q; ++b) Y(s, c + b) -= T_(s + 1, s) * acc(s + 1 - r0, b);
+      }
     }
     const Small Tjj = T_.block(c, c, q, q);
-    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+    for (std::size_t i = a0; i < a1; ++i) {
       const long r = blocks_[i].start, p = blocks_[i].size;
-      const Small Z = solve_pair(pair(i, j), Yj.middleRows(r, p), /*transposed=*/false);
-      Yj.middleRows(r, p) = Z;
-      const long rest = n - r - p;
-      if (rest > 0) {  // the rows below: Y_j(r+p:, :) -= T'(r+p:, r:r+p) Z T_jj
+      const Small Z = solve_pair(pair(i, j), Y.block(r, c, p, q), /*transposed=*/false);
+      Y.block(r, c, p, q) = Z;
+      const long rest = r1 - r - p;
+      if (rest > 0) {  // the rows below: Y_j(r+p:r1, :) -= T'(r+p:r1, r:r+p) Z T_jj
         const Small ZT = Z * Tjj;
         for (long b = 0; b < q; ++b)
           for (long e = 0; e < p; ++e)
@@ -206,44 +293,44 @@ Mat SteinSolver::solve_schur(Mat Y) const {
       }
     }
   }
-  return Y;
 }
 
-Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
-  const long n = T_.rows();
-  if (n == 0) return Mat(0, 0);
-  // T Z T' - Z = C from the last column block:
-  //   T Z_j T_jj' - Z_j = C_j - T sum_{l>j} Z_l T_jl',
-  // then by row blocks of the upper quasi-triangular T from the bottom.
-  Mat acc(n, 2);
-  for (std::size_t j = blocks_.size(); j-- > 0;) {
-    const long c = blocks_[j].start, q = blocks_[j].size, k = n - c - q;
-    auto Zj = Z.middleCols(c, q);
-    if (k > 0) {
+void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
+                                std::size_t b1) const {
+  // From the last column block:
+  //   T_aa Z_j T_jj' - Z_j = C_j - T_aa sum_{l>j} Z_l T_jl',
+  // then by row blocks of the upper quasi-triangular T_aa from the bottom.
+  const long r0 = blocks_[a0].start, r1 = end_of(a1), m = r1 - r0, c1 = end_of(b1);
+  Mat acc(m, 2);
+  for (std::size_t j = b1; j-- > b0;) {
+    const long c = blocks_[j].start, q = blocks_[j].size;
+    if (c + q < c1) {
       auto a = acc.leftCols(q);
-      a.setZero();  // a = Z(:, c+q:n) T(c:c+q, c+q:n)'
+      a.setZero();  // a = Z(a, c+q:c1) T(c:c+q, c+q:c1)'
       for (long b = 0; b < q; ++b)
-        for (long l = c + q; l < n; ++l) stein_axpy(&acc(0, b), &Z(0, l), T_(c + b, l), n);
-      // Z_j -= triu(T) a, by the columns of T (rows 0..l of column l)
+        for (long l = c + q; l < c1; ++l) stein_axpy(&acc(0, b), &Z(r0, l), T_(c + b, l), m);
+      // Z_j -= triu(T_aa) a, by the columns of T (rows r0..l of column l)
       for (long b = 0; b < q; ++b)
-        for (long l = 0; l < n; ++l) stein_axpy(&Z(0, c + b), &T_(0, l), -acc(l, b), l + 1);
-      for (const Block& b : blocks_)
-        if (b.size == 2) Zj.row(b.start + 1) -= T_(b.start + 1, b.start) * a.row(b.start);
+        for (long l = r0; l < r1; ++l) stein_axpy(&Z(r0, c + b), &T_(r0, l), -acc(l - r0, b), l - r0 + 1);
+      for (std::size_t i = a0; i < a1; ++i) {
+        const long s = blocks_[i].start;
+        if (blocks_[i].size == 2)
+          for (long b = 0; b < q; ++b) Z(s + 1, c + b) -= T_(s + 1, s) * acc(s - r0, b);
+      }
     }
     const Small Tjj_t = T_.block(c, c, q, q).transpose();
-    for (std::size_t i = blocks_.size(); i-- > 0;) {
+    for (std::size_t i = a1; i-- > a0;) {
       const long r = blocks_[i].start, p = blocks_[i].size;
       // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
-      const Small W = solve_pair(pair(i, j), Zj.middleRows(r, p), /*transposed=*/true);
-      Zj.middleRows(r, p) = W;
-      if (r > 0) {  // the rows above: Z_j(0:r, :) -= T(0:r, r:r+p) W T_jj'
+      const Small W = solve_pair(pair(i, j), Z.block(r, c, p, q), /*transposed=*/true);
+      Z.block(r, c, p, q) = W;
+      if (r > r0) {  // the rows above: Z_j(r0:r, :) -= T(r0:r, r:r+p) W T_jj'
         const Small WT = W * Tjj_t;
         for (long b = 0; b < q; ++b)
-          for (long e = 0; e < p; ++e) stein_axpy(&Z(0, c + b), &T_(0, r + e), -WT(e, b), r);
+          for (long e = 0; e < p; ++e) stein_axpy(&Z(r0, c + b), &T_(r0, r + e), -WT(e, b), r - r0);
       }
     }
   }
-  return Z;
 }
 
 }  // namespace mt

@@ -14,7 +14,7 @@ using mt::Mat;
 namespace {
 
 // Residual of each equation relative to the sizes of its terms (the solver is backward
-// stable in that sense; the slack of 1e-12 covers n = 60 terms and cond(U) ~ 1 twice).
+// stable in that sense; the slack of 1e-12 covers n = 150 terms and cond(U) ~ 1 twice).
 double rel_solve(const Mat& S, const Mat& W, const Mat& C) {
   return (S.transpose() * W * S - W - C).norm() / ((S.transpose() * W * S).norm() + W.norm() + C.norm());
 }
@@ -62,7 +62,9 @@ void check_case(const Mat& S, unsigned seed) {
 
 MT_TEST_MAIN {
   // Random non-normal matrices (complex pairs and real eigenvalues mixed), scaled stable.
-  for (long n : {1L, 2L, 3L, 7L, 20L, 60L}) {
+  // Above 32 rows the solve splits in halves coupled by products (33: one split next to a
+  // 2 x 2 block or not; 150: three levels, and pairs factored per use).
+  for (long n : {1L, 2L, 3L, 7L, 20L, 32L, 33L, 60L, 150L}) {
     Mat S = random_matrix(n, unsigned(n));
     const double rho = mt::eigenvalues(S, "S").cwiseAbs().maxCoeff();
     S *= 0.9 / rho;

@@ -5,7 +5,8 @@
 //
 // by the real Schur form S = U T U' (T quasi-triangular: 1 x 1 blocks and 2 x 2 blocks for
 // complex pairs; Bartels-Stewart / Kitagawa column recursion on the blocks, each step an
-// order <= 4 system): O(n^3) once for the factorisation and O(n^3) per right-hand side,
+// order <= 4 system, inside a recursive splitting whose updates are matrix products, as in
+// Jonsson and Kagstrom's RECSY): O(n^3) once for the factorisation and O(n^3) per right-hand side,
 // all in real arithmetic (the complex Schur form and its solves cost 3-5x as much: issue 14). Used for the
 // Newton refinement of Riccati solutions, their condition estimate and the Lyapunov
 // certificate of stability (linalg/stability.hpp).
@@ -62,6 +63,16 @@ class SteinSolver {
   static Small solve_pair(const PairLu& f, const Small& R, bool transposed);
   PairLu factor_blocks(std::size_t i, std::size_t j) const;
   PairLu pair(std::size_t i, std::size_t j) const;  // kept, or factored now
+  // The equations on the rows of blocks [a0, a1) and the columns of blocks [b0, b1) of Y,
+  // in place (the right-hand side there already holds the solved parts' terms): split in
+  // halves with gemm updates down to kSweepRows (stein.cpp), then swept block by block.
+  void solve_range(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
+  void sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
+  void solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
+                           std::size_t b1) const;
+  void sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
+  long end_of(std::size_t b) const { return blocks_[b - 1].start + blocks_[b - 1].size; }
+  std::size_t middle_block(std::size_t b0, std::size_t b1) const;
   Mat T_, U_, Tt_;
   std::vector<Block> blocks_;
   std::vector<PairLu> pair_lu_;  // (i, j) at i blocks + j, when kept (stein.cpp)
