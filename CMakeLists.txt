@@ -132,8 +132,14 @@ endif()
 # the tests' first batch 36 s against 46 s) with the same call overhead (mt.dlqr on a 2 x 2
 # system 14.8 us against 14.7 us; sigma_max_response at 200k frequencies, whose conversions
 # dominate, 82-86 ms against 87-120 ms). GCC and Clang take the last -O on the line.
+# A template instance (Eigen's LU, products, copies) compiled both here and in the core is
+# linked once, and the program's own -O1 copy comes first: the C++ tests run those parts of
+# the core at -O1. On x86-64 without -march that rounds the same (no FMA to contract into,
+# no fast-math); where FMA is baseline (aarch64, ppc64le) GCC contracts at -O2 and above
+# only, so there everything stays at -O3.
 function(mt_light_optimisation target)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64"
+     AND NOT CMAKE_CXX_FLAGS MATCHES "-march")
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   endif()
 endfunction()

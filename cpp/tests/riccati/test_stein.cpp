@@ -62,8 +62,8 @@ void check_case(const Mat& S, unsigned seed) {
 
 MT_TEST_MAIN {
   // Random non-normal matrices (complex pairs and real eigenvalues mixed), scaled stable.
-  // Above 32 rows the solve splits in halves coupled by products (33: one split next to a
-  // 2 x 2 block or not; 150: three levels, and pairs factored per use).
+  // Above 32 rows the solve splits in halves coupled by products (33: one split; 150: three
+  // levels, and pairs factored per use).
   for (long n : {1L, 2L, 3L, 7L, 20L, 32L, 33L, 60L, 150L}) {
     Mat S = random_matrix(n, unsigned(n));
     const double rho = mt::eigenvalues(S, "S").cwiseAbs().maxCoeff();
@@ -88,6 +88,18 @@ MT_TEST_MAIN {
     D(0, 3) = 2.0;
     const Mat Qo = mt::svd(random_matrix(4, 9), Eigen::ComputeFullU).U;  // orthogonal
     check_case(Qo * D * Qo.transpose(), 9);
+  }
+  // Only 2 x 2 blocks and above 32 rows: every split falls between two pairs.
+  {
+    const long pairs = 24, n = 2 * pairs;
+    Mat D = random_matrix(n, 31).triangularView<Eigen::StrictlyUpper>();
+    D *= 0.2 / std::sqrt(double(n));
+    for (long k = 0; k < pairs; ++k) {
+      const double r = 0.3 + 0.65 * double(k) / double(pairs - 1), a = 0.1 + 0.1 * double(k);
+      D.block(2 * k, 2 * k, 2, 2) << r * std::cos(a), r * std::sin(a), -r * std::sin(a), r * std::cos(a);
+    }
+    const Mat Qo = mt::svd(random_matrix(n, 32), Eigen::ComputeFullU).U;
+    check_case(Qo * D * Qo.transpose(), 32);
   }
   // A pair of complex eigenvalues with conj(l_i) l_j = 1 is singular: refused, or flagged.
   {
