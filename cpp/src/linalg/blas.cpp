@@ -151,23 +151,60 @@ void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpo
   blas_gemm_into(A, transpose_a, B, transpose_b, 1.0, C);
 }
 
-bool real_schur(const Mat& S, Mat& T, Mat& U) {
-  if (!S.allFinite()) return false;  // as complex_schur
-  const BlasBackend* b = blas_backend_for(S.rows());
-  if (!b) return eigen_real_schur(S, T, U);
+namespace {
+
+// dgees on T = S; U (when given) receives the Schur vectors.
+bool lapack_real_schur(const BlasBackend* b, const Mat& S, Mat& T, Mat* U) {
   const int n = int(S.rows());
   T = S;
-  U.resize(n, n);
+  double unused = 0.0;
+  if (U) U->resize(n, n);
+  double* vs = U ? U->data() : &unused;
+  const int ldvs = U ? n : 1;
+  const char* jobvs = U ? "V" : "N";
   Eigen::VectorXd wr(n), wi(n);
   int sdim = 0, info = 0, lwork = -1;
   double query = 0.0;
-  b->dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
+  b->dgees(jobvs, "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), vs, &ldvs,
            &query, &lwork, nullptr, &info);
   lwork = std::max(3 * n, int(query));
   Eigen::VectorXd work(lwork);
-  b->dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
+  b->dgees(jobvs, "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), vs, &ldvs,
            work.data(), &lwork, nullptr, &info);
   return info == 0;
+}
+
+}  // namespace
+
+bool real_schur(const Mat& S, Mat& T, Mat& U) {
+  if (!S.allFinite()) return false;  // as complex_schur
+  const BlasBackend* b = blas_backend_for(S.rows());
+  return b ? lapack_real_schur(b, S, T, &U) : eigen_real_schur(S, T, U);
+}
+
+bool real_schur(const Mat& S, Mat& T) {
+  if (!S.allFinite()) return false;
+  const BlasBackend* b = blas_backend_for(S.rows());
+  return b ? lapack_real_schur(b, S, T, nullptr) : eigen_real_schur(S, T);
+}
+
+Eigen::VectorXcd schur_eigenvalues(const Mat& T) {
+  const long n = T.rows();
+  Eigen::VectorXcd lambda(n);
+  for (long i = 0; i < n;) {
+    if (i + 1 < n && T(i + 1, i) != 0.0) {
+      const double p = 0.5 * (T(i, i) + T(i + 1, i + 1));
+      const double q = 0.5 * (T(i, i) - T(i + 1, i + 1));
+      const double im = std::sqrt(std::max(0.0, -(q * q + T(i, i + 1) * T(i + 1, i))));
+      lambda(i) = {p, im};
+      lambda(i + 1) = {p, -im};
+      i += 2;
+    } else {
+      lambda(i) = T(i, i);
+      i += 1;
+    }
+  }
+  return lambda;
 }
 
 bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {

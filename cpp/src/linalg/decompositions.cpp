@@ -94,6 +94,13 @@ bool eigen_real_schur(const Mat& S, Mat& T, Mat& U) {
   return schur_factors(Eigen::RealSchur<Mat>(S), T, U);
 }
 
+bool eigen_real_schur(const Mat& S, Mat& T) {
+  Eigen::RealSchur<Mat> schur(S, /*computeU=*/false);
+  if (schur.info() != Eigen::Success) return false;
+  T = schur.matrixT();
+  return true;
+}
+
 bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U) {
   return schur_factors(Eigen::ComplexSchur<CMat>(S.cast<std::complex<double>>()), T, U);
 }

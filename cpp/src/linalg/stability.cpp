@@ -17,30 +17,39 @@ std::string StabilityCheck::describe() const {
          "solution to prove stability, which rounding cannot then be told from";
 }
 
-StabilityCheck check_stable(const Mat& S) {
-  if (S.rows() == 0) return StabilityCheck();
-  return check_stable(S, SteinSolver(S, /*allow_singular=*/true));
+namespace {
+
+// Doublings of Smith's iteration at most: 2^20 terms of the series, enough for a radius up
+// to about 1 - 2e-5 (the quadrotor's gamma trials settle in 13); beyond, or when the powers
+// overflow on the way down, the Stein solver's W is used instead.
+constexpr int kSmithDoublings = 20;
+
+// W = sum_k S'^k S^k, the solution of S'WS - W = -I for a stable S, by Smith's doubling
+// (W += P'WP, P = P^2, so W_j sums the first 2^j terms): products only, through gemm. Stops
+// when ||P||^2 <= eps (the rest of the series, P'WP, is below rounding); false when it does
+// not get there.
+bool smith_lyapunov(const Mat& S, Mat& W) {
+  const long n = S.rows();
+  Mat P = S, PW, P2;
+  W = Mat::Identity(n, n);
+  for (int j = 0; j < kSmithDoublings; ++j) {
+    gemm(P, true, W, false, PW);
+    gemm_add(PW, false, P, false, W);
+    gemm(P, false, P, false, P2);
+    P.swap(P2);
+    const double p = P.norm();
+    if (!std::isfinite(p) || !W.allFinite()) return false;
+    if (p * p <= std::numeric_limits<double>::epsilon()) return true;
+  }
+  return false;
 }
 
-StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identity_solution) {
-  StabilityCheck c;
+// The Lyapunov certificate on a candidate W (however it was computed): fills c.stable and
+// c.bound when it holds; true then.
+bool lyapunov_certificate(const Mat& S, Mat W, StabilityCheck& c) {
   const long n = S.rows();
-  if (n == 0) return c;
   const double eps = std::numeric_limits<double>::epsilon();
-  const Eigen::VectorXcd ev = stein.eigenvalues();
-  for (long i = 0; i < n; ++i)
-    if (std::abs(ev(i)) >= c.radius) {
-      c.radius = std::abs(ev(i));
-      c.worst = ev(i);
-    }
-  c.stable = false;
-  c.bound = INFINITY;
-  if (!(c.radius < 1.0) || !stein.solvable()) return c;
-  // U'(-I)U = -I: the equation starts in the Schur basis; one change of basis back.
-  Mat Y = stein.solve_schur(-Mat::Identity(n, n));
-  Mat W = stein.to_original(Y);
   W = 0.5 * (W + W.transpose()).eval();
-  if (identity_solution) *identity_solution = std::move(Y);
   // The products by gemm (the small kernels or the BLAS): O(n^3), like the solve itself.
   Mat E = matmul(matmul(S, true, W, false), false, S, false) - W;
   E.diagonal().array() += 1.0;
@@ -50,9 +59,52 @@ StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identit
   const double rounding = matmul(matmul(Sa, true, W.cwiseAbs(), false), false, Sa, false).norm() + wn;
   const double err = E.norm() + 16.0 * double(n + 1) * eps * rounding;
   Eigen::LLT<Mat> llt(W);
-  if (!(err < 1.0) || llt.info() != Eigen::Success || !std::isfinite(wn)) return c;
+  if (!(err < 1.0) || llt.info() != Eigen::Success || !std::isfinite(wn)) return false;
   c.stable = true;
   c.bound = std::sqrt(std::max(0.0, 1.0 - (1.0 - err) / wn));  // lambda_max(W) <= ||W||_F
+  return true;
+}
+
+// The radius and the worst eigenvalue; stable = false and bound = Inf until certified.
+StabilityCheck from_eigenvalues(const Eigen::VectorXcd& ev) {
+  StabilityCheck c;
+  for (long i = 0; i < ev.size(); ++i)
+    if (std::abs(ev(i)) >= c.radius) {
+      c.radius = std::abs(ev(i));
+      c.worst = ev(i);
+    }
+  c.stable = false;
+  c.bound = INFINITY;
+  return c;
+}
+
+}  // namespace
+
+StabilityCheck check_stable(const Mat& S) {
+  if (S.rows() == 0) return StabilityCheck();
+  // The eigenvalues from the Schur form without its vectors, W from Smith's doubling (about
+  // a third of the Schur vectors and the Stein solve at n = 14); the Stein solver when that
+  // W does not certify. Either W is checked the same way, so the verdict is as rigorous.
+  Mat T;
+  if (!real_schur(S, T))
+    throw Error(ErrorCode::kBreakdown, "stability check: the Schur form of the closed loop failed");
+  StabilityCheck c = from_eigenvalues(schur_eigenvalues(T));
+  if (!(c.radius < 1.0)) return c;
+  Mat W;
+  if (smith_lyapunov(S, W) && lyapunov_certificate(S, W, c)) return c;
+  return check_stable(S, SteinSolver(S, /*allow_singular=*/true));
+}
+
+StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identity_solution) {
+  const long n = S.rows();
+  if (n == 0) return StabilityCheck();
+  StabilityCheck c = from_eigenvalues(stein.eigenvalues());
+  if (!(c.radius < 1.0) || !stein.solvable()) return c;
+  // U'(-I)U = -I: the equation starts in the Schur basis; one change of basis back.
+  Mat Y = stein.solve_schur(-Mat::Identity(n, n));
+  Mat W = stein.to_original(Y);
+  if (identity_solution) *identity_solution = std::move(Y);
+  lyapunov_certificate(S, std::move(W), c);
   return c;
 }
 

@@ -121,21 +121,11 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
     throw Error(ErrorCode::kBreakdown, "Stein equation: the Schur form of the closed loop failed");
   Tt_ = T_.transpose();  // solve() walks T by rows: contiguous as the columns of T'
   // Diagonal blocks: 2 x 2 where the subdiagonal is nonzero (Eigen splits real pairs).
-  lambda_.resize(n);
+  lambda_ = schur_eigenvalues(T_);
   for (long i = 0; i < n;) {
-    if (i + 1 < n && T_(i + 1, i) != 0.0) {
-      const double p = 0.5 * (T_(i, i) + T_(i + 1, i + 1));
-      const double q = 0.5 * (T_(i, i) - T_(i + 1, i + 1));
-      const double im = std::sqrt(std::max(0.0, -(q * q + T_(i, i + 1) * T_(i + 1, i))));
-      lambda_(i) = {p, im};
-      lambda_(i + 1) = {p, -im};
-      blocks_.push_back({i, 2});
-      i += 2;
-    } else {
-      lambda_(i) = T_(i, i);
-      blocks_.push_back({i, 1});
-      i += 1;
-    }
+    const long size = i + 1 < n && T_(i + 1, i) != 0.0 ? 2 : 1;
+    blocks_.push_back({i, size});
+    i += size;
   }
   // The operator W -> S'WS - W has eigenvalues conj(lambda_i) lambda_j - 1.
   double smallest = std::numeric_limits<double>::infinity();

@@ -1,5 +1,6 @@
-// The Lyapunov stability certificate, alone and on a caller's factorisation (the DARE
-// solver shares one Schur form between its Newton step and this check).
+// The Lyapunov stability certificate, alone (W by Smith's doubling, else the Stein solver)
+// and on a caller's factorisation (the DARE solver shares one Schur form between its Newton
+// step and this check).
 #include <cmath>
 
 #include "check.hpp"
@@ -14,9 +15,21 @@ MT_TEST_MAIN {
   const mt::StabilityCheck alone = mt::check_stable(S);
   const mt::StabilityCheck shared = mt::check_stable(S, mt::SteinSolver(S, true));
   CHECK(alone.stable && shared.stable);
-  // The same factorisation and arithmetic: bit for bit.
-  CHECK(alone.radius == shared.radius && alone.bound == shared.bound);
+  // The same QR iteration (with or without the Schur vectors): the same radius, bit for bit.
+  // Alone, W comes from Smith's doubling, shared from the Stein solver: both solve
+  // S'WS - W = -I to rounding, so the bounds differ by about eps ||W|| (1e-12 is far above).
+  CHECK(alone.radius == shared.radius && std::abs(alone.bound - shared.bound) <= 1e-12);
   CHECK(alone.radius < 1.0 && alone.bound >= alone.radius && alone.bound < 1.0);
+
+  // A radius of 1 - 1e-7 needs more terms than Smith's 2^20: certified by the Stein solver,
+  // as on the shared factorisation (bit for bit, the same call).
+  {
+    const double r = 1.0 - 1e-7;
+    Mat R(2, 2);
+    R << r * std::cos(0.3), r * std::sin(0.3), -r * std::sin(0.3), r * std::cos(0.3);
+    const mt::StabilityCheck a = mt::check_stable(R), b = mt::check_stable(R, mt::SteinSolver(R, true));
+    CHECK(a.stable && b.stable && a.radius == b.radius && a.bound == b.bound && a.bound < 1.0);
+  }
 
   // A unit-circle eigenvalue: no certificate, and the reason names the radius.
   Mat U = Mat::Identity(2, 2);

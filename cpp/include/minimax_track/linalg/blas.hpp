@@ -64,6 +64,12 @@ inline Mat matmul(const MatView& A, bool transpose_a, const MatView& B, bool tra
 /// S has at least min_size rows, else Eigen's RealSchur. Returns false when the QR iteration
 /// did not converge or S is not finite. Preconditions: S square.
 bool real_schur(const Mat& S, Mat& T, Mat& U);
+/// T alone, by the same QR iteration (the same T; U is not accumulated, about a third less).
+bool real_schur(const Mat& S, Mat& T);
+
+/// The eigenvalues of a real Schur form T: its 1 x 1 diagonal blocks, and the pair of each
+/// 2 x 2 block (where T(i+1, i) != 0). Preconditions: T quasi-triangular, as real_schur gives.
+Eigen::VectorXcd schur_eigenvalues(const Mat& T);
 
 /// The complex Schur form S = U T U^H of a real S (U unitary, T upper triangular), by
 /// LAPACK's zgees when the BLAS is loaded and S has at least min_size rows, else Eigen's

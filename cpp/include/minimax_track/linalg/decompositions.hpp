@@ -66,6 +66,7 @@ Vec singular_values(const CMat& A);
 /// complex_schur, which call LAPACK instead for large matrices; these are their fallbacks
 /// (here, so that EigenSolver and the Schur forms share one compiled RealSchur).
 bool eigen_real_schur(const Mat& S, Mat& T, Mat& U);
+bool eigen_real_schur(const Mat& S, Mat& T);  // T alone (no U accumulated)
 bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U);
 /// Eigen's QZ: the generalized eigenvalues alpha_i / beta_i of the pencil (F, E); false when
 /// the iteration did not converge. The fallback of blas.hpp's generalized_eigenvalues.

@@ -26,7 +26,10 @@ struct StabilityCheck {
 };
 
 /// Certifies S stable (see above). Preconditions: S square and finite. Costs a real
-/// Schur form and one Stein solve, O(n^3).
+/// Schur form without its vectors (the eigenvalues) and W by Smith's doubling, O(n^3) per
+/// doubling, at most 20; when that W does not certify (a radius within ~1e-5 of 1, or
+/// powers that overflow first), the Stein solver's (a Schur form and a Stein solve).
+/// Throws kBreakdown when the Schur form fails.
 StabilityCheck check_stable(const Mat& S);
 
 /// The same on an existing factorisation: stein = SteinSolver(S, allow_singular = true),
