@@ -171,6 +171,16 @@ std::size_t SteinSolver::middle_block(std::size_t b0, std::size_t b1) const {
   return m;
 }
 
+SteinSolver::Split SteinSolver::split_of(std::size_t a0, std::size_t a1, std::size_t b0,
+                                         std::size_t b1) const {
+  // Swept when both sides are at most kSweepRows (or single blocks); else the longer side
+  // is halved (the columns when they tie, or when only they have two blocks).
+  const long m = end_of(a1) - blocks_[a0].start, k = end_of(b1) - blocks_[b0].start;
+  if (std::max(m, k) <= kSweepRows || (a1 - a0 < 2 && b1 - b0 < 2)) return {Split::kSweep, 0};
+  if (k >= m && b1 - b0 >= 2) return {Split::kColumns, middle_block(b0, b1)};
+  return {Split::kRows, middle_block(a0, a1)};
+}
+
 Mat SteinSolver::solve_schur(Mat Y) const {
   if (T_.rows() == 0) return Mat(0, 0);
   solve_range(Y, 0, blocks_.size(), 0, blocks_.size());
@@ -192,12 +202,13 @@ Mat SteinSolver::solve_adjoint_schur(Mat Z) const {
 // triangular product, at the kernels' speed rather than an axpy's).
 void SteinSolver::solve_range(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
                               std::size_t b1) const {
+  const Split split = split_of(a0, a1, b0, b1);
+  if (split.kind == Split::kSweep) return sweep(Y, a0, a1, b0, b1);
   const long r0 = blocks_[a0].start, m = end_of(a1) - r0;
   const long c0 = blocks_[b0].start, k = end_of(b1) - c0;
-  if (std::max(m, k) <= kSweepRows || (a1 - a0 < 2 && b1 - b0 < 2)) return sweep(Y, a0, a1, b0, b1);
   Mat W, V;
-  if (k >= m && b1 - b0 >= 2) {
-    const std::size_t bm = middle_block(b0, b1);
+  if (split.kind == Split::kColumns) {
+    const std::size_t bm = split.mid;
     const long c1 = blocks_[bm].start, k1 = c1 - c0, k2 = end_of(b1) - c1;
     solve_range(Y, a0, a1, b0, bm);
     gemm(Y.block(r0, c0, m, k1), false, T_.block(c0, c1, k1, k2), false, W);
@@ -205,7 +216,7 @@ void SteinSolver::solve_range(Mat& Y, std::size_t a0, std::size_t a1, std::size_
     Y.block(r0, c1, m, k2) -= V;
     solve_range(Y, a0, a1, bm, b1);
   } else {
-    const std::size_t am = middle_block(a0, a1);
+    const std::size_t am = split.mid;
     const long r1 = blocks_[am].start, m1 = r1 - r0, m2 = end_of(a1) - r1;
     solve_range(Y, a0, am, b0, b1);
     gemm(Y.block(r0, c0, m1, k), false, T_.block(c0, c0, k, k), false, W);
@@ -220,13 +231,13 @@ void SteinSolver::solve_range(Mat& Y, std::size_t a0, std::size_t a1, std::size_
 //   rows split:     T_22 Z_2 T_bb' - Z_2 = C_2, then T_11 Z_1 T_bb' - Z_1 = C_1 - T_12 (Z_2 T_bb').
 void SteinSolver::solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
                                       std::size_t b1) const {
+  const Split split = split_of(a0, a1, b0, b1);
+  if (split.kind == Split::kSweep) return sweep_adjoint(Z, a0, a1, b0, b1);
   const long r0 = blocks_[a0].start, m = end_of(a1) - r0;
   const long c0 = blocks_[b0].start, k = end_of(b1) - c0;
-  if (std::max(m, k) <= kSweepRows || (a1 - a0 < 2 && b1 - b0 < 2))
-    return sweep_adjoint(Z, a0, a1, b0, b1);
   Mat W, V;
-  if (k >= m && b1 - b0 >= 2) {
-    const std::size_t bm = middle_block(b0, b1);
+  if (split.kind == Split::kColumns) {
+    const std::size_t bm = split.mid;
     const long c1 = blocks_[bm].start, k1 = c1 - c0, k2 = end_of(b1) - c1;
     solve_adjoint_range(Z, a0, a1, bm, b1);
     gemm(Z.block(r0, c1, m, k2), false, T_.block(c0, c1, k1, k2), true, W);
@@ -234,7 +245,7 @@ void SteinSolver::solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, st
     Z.block(r0, c0, m, k1) -= V;
     solve_adjoint_range(Z, a0, a1, b0, bm);
   } else {
-    const std::size_t am = middle_block(a0, a1);
+    const std::size_t am = split.mid;
     const long r1 = blocks_[am].start, m1 = r1 - r0, m2 = end_of(a1) - r1;
     solve_adjoint_range(Z, am, a1, b0, b1);
     gemm(Z.block(r1, c0, m2, k), false, T_.block(c0, c0, k, k), true, W);
@@ -255,11 +266,10 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
   for (std::size_t j = b0; j < b1; ++j) {
     const long c = blocks_[j].start, q = blocks_[j].size;
     if (c > c0) {
-      auto a = acc.leftCols(q);
-      a.setZero();  // a = Y(a, c0:c) T(c0:c, c:c+q)
+      acc.leftCols(q).setZero();  // acc = Y(a, c0:c) T(c0:c, c:c+q)
       for (long b = 0; b < q; ++b)
         for (long l = c0; l < c; ++l) stein_axpy(&acc(0, b), &Y(r0, l), T_(l, c + b), m);
-      // Y_j -= tril(T_aa') a, by the columns of T' (rows l..r1 of column l)
+      // Y_j -= tril(T_aa') acc, by the columns of T' (rows l..r1 of column l)
       for (long b = 0; b < q; ++b)
         for (long l = r0; l < r1; ++l) stein_axpy(&Y(l, c + b), &Tt_(l, l), -acc(l - r0, b), r1 - l);
       // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
@@ -295,11 +305,10 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
   for (std::size_t j = b1; j-- > b0;) {
     const long c = blocks_[j].start, q = blocks_[j].size;
     if (c + q < c1) {
-      auto a = acc.leftCols(q);
-      a.setZero();  // a = Z(a, c+q:c1) T(c:c+q, c+q:c1)'
+      acc.leftCols(q).setZero();  // acc = Z(a, c+q:c1) T(c:c+q, c+q:c1)'
       for (long b = 0; b < q; ++b)
         for (long l = c + q; l < c1; ++l) stein_axpy(&acc(0, b), &Z(r0, l), T_(c + b, l), m);
-      // Z_j -= triu(T_aa) a, by the columns of T (rows r0..l of column l)
+      // Z_j -= triu(T_aa) acc, by the columns of T (rows r0..l of column l)
       for (long b = 0; b < q; ++b)
         for (long l = r0; l < r1; ++l) stein_axpy(&Z(r0, c + b), &T_(r0, l), -acc(l - r0, b), l - r0 + 1);
       for (std::size_t i = a0; i < a1; ++i) {

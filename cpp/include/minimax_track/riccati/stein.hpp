@@ -73,6 +73,12 @@ class SteinSolver {
   void sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
   long end_of(std::size_t b) const { return blocks_[b - 1].start + blocks_[b - 1].size; }
   std::size_t middle_block(std::size_t b0, std::size_t b1) const;
+  // How both equations treat a range: swept, or split at block `mid` of its columns or rows.
+  struct Split {
+    enum Kind { kSweep, kColumns, kRows } kind;
+    std::size_t mid;
+  };
+  Split split_of(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
   Mat T_, U_, Tt_;
   std::vector<Block> blocks_;
   std::vector<PairLu> pair_lu_;  // (i, j) at i blocks + j, when kept (stein.cpp)
