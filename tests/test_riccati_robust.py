@@ -2,6 +2,7 @@
 every non-stabilising answer refused with the modes named, nothing crashes (issue 9)."""
 
 import _thread
+import signal
 import threading
 import time
 import warnings
@@ -201,6 +202,9 @@ def test_ctrl_c_interrupts_a_long_solve():
     A = rng.standard_normal((n, n))
     A *= 0.999 / max(abs(np.linalg.eigvals(A)))
     B = rng.standard_normal((n, 3))
+    # A shell without job control starts background commands with SIGINT ignored, and then
+    # Python installs no handler and interrupt_main does nothing: install Python's own.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     t0 = time.perf_counter()
@@ -209,6 +213,7 @@ def test_ctrl_c_interrupts_a_long_solve():
             mt.solve_dare(A, B, np.eye(n), np.eye(3), method="doubling")
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     # A full solve takes over 5 s on these machines; stopping within a few doublings of
     # the interrupt is well under 3 s even on a loaded machine.
     assert time.perf_counter() - t0 < 3

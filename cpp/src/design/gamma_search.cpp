@@ -180,7 +180,8 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
     const Mat& Pl = lq.X;
     double lam = hessian_gamma_sq(Pl, Bd, Rd);
     if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
-  } catch (const Error&) {
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::kCancelled) throw;  // any other failure: start from gamma = 1
   }
   g0 = std::min(std::max(g0, opt.gamma_min), opt.gamma_max);
   double g = g0 * 1.01;

@@ -248,6 +248,7 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   // certificate and the condition estimate; it is redone only when X (and so Ac) changes.
   std::unique_ptr<SteinSolver> stein;
   auto factor = [&] {
+    check_cancelled();  // the verification of a large solve takes as long as its doublings
     try {
       stein = std::make_unique<SteinSolver>(ev.Ac, /*allow_singular=*/true);
     } catch (const Error&) {

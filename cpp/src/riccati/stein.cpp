@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/error.hpp"
 
 namespace mt {
@@ -257,6 +258,7 @@ void SteinSolver::solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, st
 
 void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
                         std::size_t b1) const {
+  check_cancelled();  // a solve at n = 700 is ~0.1 s; each sweep is at most 32 x 32 blocks
   // By column blocks j (Bartels-Stewart / Kitagawa on the real Schur form):
   //   T_aa' Y_j T_jj - Y_j = C_j - T_aa' sum_{l<j} Y_l T_lj,
   // then by row blocks i of the lower quasi-triangular T_aa', each an order <= 4 system, the
@@ -297,6 +299,7 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
 
 void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
                                 std::size_t b1) const {
+  check_cancelled();
   // From the last column block:
   //   T_aa Z_j T_jj' - Z_j = C_j - T_aa sum_{l>j} Z_l T_jl',
   // then by row blocks of the upper quasi-triangular T_aa from the bottom.
