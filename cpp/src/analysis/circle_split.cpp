@@ -8,6 +8,7 @@
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
@@ -76,7 +77,7 @@ CircleSplit split_at_circle(const Mat& A0, const Mat& B0, const Mat& C0, double 
                 "span nearly the same subspace (condition " + fmt(cond) + ")");
   // No solve with an empty right-hand side (UBSan: Eigen's triangular solve binds a null
   // reference when m = 0).
-  const Mat SB = (n > 0 && m > 0) ? Mat(S.partialPivLu().solve(B)) : Mat::Zero(n, m);
+  const Mat SB = (n > 0 && m > 0) ? Lu(S).solve(B) : Mat::Zero(n, m);
   s.Qo = dsc.asDiagonal() * Qo;
   s.To = Qo.transpose() * A * Qo;
   s.Bo = SB.topRows(no);
@@ -108,7 +109,7 @@ std::string describe_seen_modes(const CircleSplit& s, long i, long j, double rto
   // Left eigenvectors from V^-1 only when the outer part is diagonalisable enough.
   const Vec sv = singular_values(V);
   const bool modal = sv(sv.size() - 1) > 1e-8 * sv(0);
-  const Eigen::MatrixXcd W = modal ? Eigen::MatrixXcd(V.inverse()) : Eigen::MatrixXcd();
+  const Eigen::MatrixXcd W = modal ? ComplexLu(V).inverse() : Eigen::MatrixXcd();
   const Eigen::VectorXcd b = s.Bo.col(j).cast<cd>();
   const Eigen::RowVectorXcd c = s.Co.row(i).cast<cd>();
   for (long k = 0; k < s.To.rows(); ++k) {

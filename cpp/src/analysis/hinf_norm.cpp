@@ -10,6 +10,7 @@
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 
 namespace mt {
@@ -46,8 +47,8 @@ std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const 
   const Mat B = B0 * (t / std::sqrt(gamma)), C = C0 / (t * std::sqrt(gamma)), D = D0 / gamma;
   Mat R = -D.transpose() * D;
   R.diagonal().array() += 1.0;
-  Eigen::LLT<Mat> llt(R);  // gamma > sigma_max(D), so R > 0
-  if (llt.info() != Eigen::Success)
+  Cholesky llt(R);  // gamma > sigma_max(D), so R > 0
+  if (!llt.ok())
     throw Error(ErrorCode::kBreakdown, "hinf_norm: gamma^2 I - D'D is not positive definite "
                                        "at gamma = " + fmt(gamma));
   const Mat RDC = llt.solve(D.transpose() * C), RB = llt.solve(B.transpose());

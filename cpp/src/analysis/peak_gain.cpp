@@ -8,6 +8,7 @@
 #include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -26,13 +27,13 @@ class TailBound {
  public:
   TailBound(const std::vector<DecayBound>& grid, const Mat& C) {
     for (const DecayBound& g : grid) {
-      Eigen::LLT<Mat> llt(g.W);  // W > 0 was verified
-      Lt_.push_back(llt.matrixU());
+      Cholesky llt(g.W);  // W > 0 was verified
+      Lt_.push_back(llt.upper());
       if (C.rows() == 0) {  // no outputs: no solve with an empty right-hand side (UBSan)
         cw_.push_back(Vec(0));
         continue;
       }
-      cw_.push_back(llt.matrixL().solve(C.transpose()).colwise().norm().transpose() / (1.0 - g.R));
+      cw_.push_back(llt.solve_lower_transposed(C).colwise().norm().transpose() / (1.0 - g.R));
     }
   }
   Mat operator()(const Mat& X) const {

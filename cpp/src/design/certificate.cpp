@@ -4,6 +4,7 @@
 
 #include "minimax_track/analysis/hinf_norm.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -12,15 +13,15 @@ GameChannel game_channel(const Mat& phi, const Mat& B, const Mat& Bd, const Mat&
   GameChannel g;
   g.A = phi - B * Kx2;
   // w = L' dd with Rd = L L': dd = L'^-1 w, so the input matrix is Bd L'^-1 = (L^-1 Bd')'.
-  Eigen::LLT<Mat> rd(w.Rd);
-  g.B = rd.matrixL().solve(Bd.transpose()).transpose();
+  Cholesky rd(w.Rd);
+  g.B = rd.solve_lower_transposed(Bd).transpose();
   // Q2 >= 0 may be singular: its symmetric square root from the eigen-decomposition.
   const SymmetricEigen q2 = symmetric_eigen(w.Q2, true, "Q2");
   const Mat Q2h =
       q2.vectors * q2.values.cwiseMax(0.0).cwiseSqrt().asDiagonal() * q2.vectors.transpose();
-  Eigen::LLT<Mat> ru(w.Ru);
+  Cholesky ru(w.Ru);
   g.C.resize(Cr.rows() + Kx2.rows(), phi.rows());
-  g.C << Q2h * Cr, -(ru.matrixU() * Kx2);
+  g.C << Q2h * Cr, -ru.upper_times(Kx2);
   return g;
 }
 

@@ -1,6 +1,7 @@
 #include "minimax_track/design/finite_horizon.hpp"
 
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -15,7 +16,7 @@ FiniteHorizon finite_horizon(const Design& D, const Mat& B, const Mat& Ru, const
                                                 std::to_string(dr.rows()));
   const Mat In = Mat::Identity(n, n);
   const Mat QH = D.Q * D.Hr;
-  Eigen::LLT<Mat> Ru_llt(Ru);
+  Cholesky Ru_llt(Ru);
   FiniteHorizon fh;
   fh.P.assign(N + 1, Mat());
   fh.Kx2.assign(N, Mat());
@@ -26,7 +27,7 @@ FiniteHorizon finite_horizon(const Design& D, const Mat& B, const Mat& Ru, const
   for (long k = N - 1; k >= 0; --k) {
     const Mat& Pn = fh.P[k + 1];
     Mat W = In + Pn * D.M;  // I + P_{k+1} M
-    Eigen::PartialPivLU<Mat> lu(W);
+    Lu lu(W);
     if (!(lu.rcond() > 1e-14))
       throw Error(ErrorCode::kBreakdown, "I + P_k M is singular at k = " + std::to_string(k + 1) +
                                              " (reciprocal condition " + fmt(lu.rcond()) + ")");

@@ -9,6 +9,7 @@
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -24,8 +25,8 @@ const char* to_string(GammaFailure failure) {
 }
 
 Mat minimax_M(const Mat& B, const Mat& Bd, const Mat& Ru, const Mat& Rd, double gamma) {
-  Mat M = B * Ru.llt().solve(B.transpose());
-  M -= (1.0 / (gamma * gamma)) * (Bd * Rd.llt().solve(Bd.transpose()));
+  Mat M = B * Cholesky(Ru).solve_transposed(B);
+  M -= (1.0 / (gamma * gamma)) * (Bd * Cholesky(Rd).solve_transposed(Bd));
   return 0.5 * (M + M.transpose());
 }
 
@@ -86,7 +87,7 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
                     fmt(hmin));
   // (4) phi2 = phi - B Kx2 stable with the control alone
   Mat W = Mat::Identity(n, n) + M * P;
-  Mat Kx2 = Ru.llt().solve(B.transpose() * P * W.partialPivLu().solve(phi));
+  Mat Kx2 = Cholesky(Ru).solve(B.transpose() * P * Lu(W).solve(phi));
   double rho2 = spectral_radius(phi - B * Kx2);
   set_margin(GammaFailure::kPhi2Stable, 1.0 - rho2);
   if (!(rho2 < 1.0))
@@ -106,9 +107,9 @@ double hessian_min_eig(const Mat& P, const Mat& Bd, const Mat& Rd, double gamma)
 }
 
 double hessian_gamma_sq(const Mat& P, const Mat& Bd, const Mat& Rd) {
-  Eigen::LLT<Mat> L(Rd);
-  Mat Hb = L.matrixL().solve(Bd.transpose() * P * Bd);
-  Hb = L.matrixL().solve(Hb.transpose()).eval();
+  Cholesky L(Rd);
+  Mat Hb = L.solve_lower(Bd.transpose() * P * Bd);
+  Hb = L.solve_lower_transposed(Hb);
   return symmetric_eigen(0.5 * (Hb + Hb.transpose()), false, "Rd^-1/2 Bd' P Bd Rd^-1/2")
       .values.maxCoeff();
 }
@@ -158,11 +159,11 @@ Mat lq_ramp_feedforward(const Design& D, const Mat& B, const Weights& w, const D
   const long n = D.phi.rows();
   const Mat M = minimax_M(B, D.Bd, w.Ru, w.Rd, INFINITY);
   const Mat P = solve_dare_sda(D.phi, M, D.Q, dopt).X;
-  const Mat M2 = (Mat::Identity(n, n) + P * M).partialPivLu().solve(Mat::Identity(n, n));
+  const Mat M2 = Lu(Mat::Identity(n, n) + P * M).solve(Mat::Identity(n, n));
   const Mat T = D.phi.transpose() * M2;
-  Eigen::PartialPivLU<Mat> imt(Mat::Identity(n, n) - T);
+  Lu imt(Mat::Identity(n, n) - T);
   const Mat S2 = -(T * imt.solve(imt.solve(D.Q * D.Hr)));
-  return w.Ru.llt().solve(B.transpose() * M2 * S2);
+  return Cholesky(w.Ru).solve(B.transpose() * M2 * S2);
 }
 
 // Advice of the feedforward_amplification warning: where gamma sits and what to change.
@@ -211,7 +212,7 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   D.Bd.resize(n, 2 * pl.nd());
   D.Bd << pl.G, -pl.B * D.Bplus * pl.G;
   D.Q = pl.Cr.transpose() * w.Q2 * pl.Cr;
-  D.Hr = pl.Cr.transpose() * (pl.Cr * pl.Cr.transpose()).ldlt().solve(Mat::Identity(r, r));
+  D.Hr = pl.Cr.transpose() * ldlt_solve(pl.Cr * pl.Cr.transpose(), Mat::Identity(r, r));
   choose_gamma(pl, w, opt, D);
 
   Mat IPM = In + D.P * D.M;
@@ -219,7 +220,7 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   D.add(CheckName::kCondIPlusPM, c_ipm, tol.cond, c_ipm < tol.cond, "1-norm condition estimate of I + P M");
   if (!(c_ipm < tol.cond))
     throw Error(ErrorCode::kBreakdown, "I + P M is singular: condition number " + fmt(c_ipm));
-  D.M2 = IPM.partialPivLu().solve(In);
+  D.M2 = Lu(IPM).solve(In);
   D.T = D.phi.transpose() * D.M2;
   // Z [S1; S2] = [Q Hr; 0] of (15). Z's blocks commute, so det Z = det (I - T)^2 and Z is
   // invertible iff I - T is; solving through I - T (E9: S1 - S2 = (I - T)^-1 Q Hr,
@@ -234,7 +235,7 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
     throw Error(ErrorCode::kAssumption, "Z of (15) is singular: I - T has condition number " +
                                             fmt(c_imt) + " (T = phi' (I + P M)^-1 has an eigenvalue near 1)");
   const Mat QH = D.Q * D.Hr;
-  Eigen::PartialPivLU<Mat> imt(ImT);
+  Lu imt(ImT);
   Mat D12 = imt.solve(QH);  // S1 - S2
   D.S2 = -D.T * imt.solve(D12);
   D.S1 = D.S2 + D12;
@@ -247,7 +248,7 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
     D.add(CheckName::kZResidual, zres, tol.backward, zres <= tol.backward,
           "backward residual ||Z S - [Q Hr; 0]|| / (||Q Hr|| + ||Z|| ||S||) of (15)");
   }
-  Eigen::LLT<Mat> Ru(w.Ru);
+  Cholesky Ru(w.Ru);
   Mat BtM2 = pl.B.transpose() * D.M2;
   D.KS1 = Ru.solve(BtM2 * D.S1);
   D.KS2 = Ru.solve(BtM2 * D.S2);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -73,7 +74,7 @@ PreviewGains preview_gains(const Design& D, const Mat& B, const Mat& Ru, long Np
   check_shape(D.KS2, "KS2", m, r);
   PreviewGains pg;
   pg.Np = Np;
-  Eigen::LLT<Mat> ru(Ru);
+  Cholesky ru(Ru);
   const Mat W = ru.solve(B.transpose() * D.M2);  // Ru^-1 B' M2, m x n
   // V = T^j Q Hr, advanced once per j (n x r): the O(Np n^2 r) part.
   Mat V = D.Q * D.Hr, Vn(n, r);
@@ -84,7 +85,7 @@ PreviewGains preview_gains(const Design& D, const Mat& B, const Mat& Ru, long Np
     pg.Kp.middleCols((j - 1) * r, r).noalias() = W * V;
   }
   Vn.noalias() = D.T * V;  // T^{Np+1} Q Hr
-  Eigen::PartialPivLU<Mat> imt(Mat::Identity(n, n) - D.T);
+  Lu imt(Mat::Identity(n, n) - D.T);
   const Mat EV = imt.solve(Vn);         // (I - T)^-1 T^{Np+1} Q Hr
   pg.Ka = W * EV;
   const Mat Kb = W * imt.solve(EV);     // (I - T)^-2 T^{Np+1} Q Hr

@@ -2,6 +2,7 @@
 
 #include "minimax_track/design/assumptions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -12,7 +13,7 @@ void step4_steady_state(const Plant& pl, const Tolerances& tol, Design& D) {
         "1-norm condition estimate of I - phi");
   if (!(c_imp < tol.cond))
     throw Error(ErrorCode::kAssumption, "I - phi is singular: condition number " + fmt(c_imp));
-  D.F = pl.Cr * ImP.partialPivLu().solve(pl.B);
+  D.F = pl.Cr * Lu(ImP).solve(pl.B);
   check_rank(D.F, pl.r(), "rank F = r (F = Cr (I - phi)^-1 B)", tol, D, CheckName::kRankF);
   D.Fplus = pinv(D.F, tol.rank);
 }

@@ -6,6 +6,7 @@
 
 #include "minimax_track/design/certificate.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -24,7 +25,7 @@ void verify_design(const Plant& pl, const Weights& w, const DesignOptions& opt, 
   D.add(CheckName::kMdareResidual, mres, opt.dare.residual_tol, mres <= opt.dare.residual_tol,
         "relative residual of the MDARE P = Q + phi' P (I + M P)^-1 phi");
   const Mat IPM = In + D.P * D.M;
-  double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
+  double rho_game = spectral_radius(Lu(IPM.transpose()).solve(D.phi));
   D.add(CheckName::kGameRadius, rho_game, 1.0, rho_game < 1.0,
         "spectral radius of the game loop (I + M P)^-1 phi");
   double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);
@@ -59,7 +60,7 @@ void verify_design(const Plant& pl, const Weights& w, const DesignOptions& opt, 
   // Zero steady-state error with exact estimates: Cr (I - A + B Kx)^-1 B Kr = I and
   // Cr (I - A + B Kx)^-1 (B Kd + G) = 0.
   Mat Acl = In - pl.A + pl.B * D.Kx;
-  Eigen::PartialPivLU<Mat> acl(Acl);
+  Lu acl(Acl);
   double ssr = rel(pl.Cr * acl.solve(pl.B * D.Kr), Mat::Identity(r, r));
   Mat Gss = pl.Cr * acl.solve(pl.B * D.Kd + pl.G);
   double ssd = Gss.norm() / std::max((pl.Cr * acl.solve(pl.G)).norm(), 1e-300);

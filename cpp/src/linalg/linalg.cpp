@@ -5,6 +5,7 @@
 
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 namespace mt {
 
@@ -32,7 +33,7 @@ double condition_number(const Mat& A) {
 
 double condition_estimate(const Mat& A) {
   if (A.size() == 0) return std::numeric_limits<double>::infinity();
-  double rc = Eigen::PartialPivLU<Mat>(A).rcond();
+  double rc = Lu(A).rcond();
   return rc > 0.0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
 }
 

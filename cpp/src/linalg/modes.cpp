@@ -6,6 +6,7 @@
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
 namespace mt {
@@ -25,7 +26,7 @@ std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
   std::sort(piv.begin(), piv.end());
   Eigen::MatrixXcd Wp(d, d);
   for (long j = 0; j < d; ++j) Wp.row(j) = W.row(piv[j]);
-  const Eigen::MatrixXcd E = W * Wp.partialPivLu().inverse();
+  const Eigen::MatrixXcd E = W * ComplexLu(Wp).inverse();
   std::vector<Vec> out;
   for (long j = 0; j < d; ++j) out.push_back(E.col(j).cwiseAbs() / std::max(E.col(j).norm(), 1e-300));
   return out;

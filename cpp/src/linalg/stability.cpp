@@ -5,6 +5,7 @@
 
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
 namespace mt {
@@ -58,8 +59,8 @@ bool lyapunov_certificate(const Mat& S, Mat W, StabilityCheck& c) {
   const double wn = W.norm();
   const double rounding = matmul(matmul(Sa, true, W.cwiseAbs(), false), false, Sa, false).norm() + wn;
   const double err = E.norm() + 16.0 * double(n + 1) * eps * rounding;
-  Eigen::LLT<Mat> llt(W);
-  if (!(err < 1.0) || llt.info() != Eigen::Success || !std::isfinite(wn)) return false;
+  Cholesky llt(W);
+  if (!(err < 1.0) || !llt.ok() || !std::isfinite(wn)) return false;
   c.stable = true;
   c.bound = std::sqrt(std::max(0.0, 1.0 - (1.0 - err) / wn));  // lambda_max(W) <= ||W||_F
   return true;

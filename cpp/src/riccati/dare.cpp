@@ -7,6 +7,7 @@
 
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/stability.hpp"
 #include "minimax_track/linalg/validate.hpp"
 #include "minimax_track/riccati/dare_condition.hpp"
@@ -360,14 +361,14 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
         if (!(cond_r < kDoublingMaxCondR * 1e4))
           throw Error(ErrorCode::kBreakdown, "R is singular to working precision (condition " + fmt(cond_r) + ")");
         // Remove the cross term: A - B R^-1 S', Q - S R^-1 S'; G = B R^-1 B'.
-        Eigen::PartialPivLU<Mat> Rlu(R);
+        Lu Rlu(R);
         Mat Ad = A, Qd = Q;
         if (Sx.size()) {
-          Ad -= B * Rlu.solve(Sx.transpose());
-          Qd -= Sx * Rlu.solve(Sx.transpose());
+          Ad -= B * Rlu.solve_transposed(Sx);
+          Qd -= Sx * Rlu.solve_transposed(Sx);
           symmetrize(Qd);
         }
-        Mat G = m ? Mat(B * Rlu.solve(B.transpose())) : Mat::Zero(n, n);
+        Mat G = m ? Mat(B * Rlu.solve_transposed(B)) : Mat::Zero(n, n);
         symmetrize(G);
         run_doubling(Ad, G, Qd, opt, res);
       } else {

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
 namespace mt {
@@ -17,7 +18,7 @@ DareEvaluation evaluate_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat
   if (S.size()) N += S.transpose();
   Mat Rg = R + matmul(B, true, XB, false);
   Rg = 0.5 * (Rg + Rg.transpose()).eval();
-  Eigen::PartialPivLU<Mat> lu(Rg);
+  Lu lu(Rg);
   const double rc = Rg.size() ? lu.rcond() : 1.0;
   ev.gain_condition = 1.0 / std::max(rc, 1e-300);
   if (!(rc > std::numeric_limits<double>::epsilon())) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -38,9 +39,9 @@ std::string diagnose_problem(const Mat& A, const Mat& B, const Mat& Q, const Mat
   const Tolerances tol;
   if (B.cols() == 0) return diagnose_modes(A, B, Q, circle);
   if (!(min_eig_relative(R) > tol.definite)) return "";
-  Eigen::LLT<Mat> Rc(R);
-  Mat Ad = S.size() ? Mat(A - B * Rc.solve(S.transpose())) : A;
-  Mat Qd = S.size() ? Mat(Q - S * Rc.solve(S.transpose())) : Q;
+  Cholesky Rc(R);
+  Mat Ad = S.size() ? Mat(A - B * Rc.solve_transposed(S)) : A;
+  Mat Qd = S.size() ? Mat(Q - S * Rc.solve_transposed(S)) : Q;
   if (min_eig_relative(Qd) < -tol.definite) return "";
   return diagnose_modes(Ad, B, Qd, circle);
 }

@@ -7,6 +7,7 @@
 
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/schur_reorder.hpp"
 
 namespace mt {
@@ -48,7 +49,7 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
 
   // Cayley transform with the better conditioned of L +- M (singular only when -+1 is an
   // eigenvalue of the pencil, i.e. one on the unit circle).
-  Eigen::PartialPivLU<Mat> plus(Lc + Mc), minus(Lc - Mc);
+  Lu plus(Lc + Mc), minus(Lc - Mc);
   const double rp = plus.rcond(), rm = minus.rcond();
   PencilSolution sol;
   sol.transform_condition = 1.0 / std::max(std::max(rp, rm), 1e-300);
@@ -94,14 +95,14 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
                     fmt(Cplx(s * (1.0 + mu) / (1.0 - mu))) + ")");
   }
   const CMat U1 = U.topLeftCorner(n, n), U2 = U.bottomLeftCorner(n, n);
-  Eigen::PartialPivLU<CMat> lu1(U1.transpose());
+  ComplexLu lu1(U1.transpose());
   const double r1 = n ? lu1.rcond() : 1.0;
   sol.basis_condition = 1.0 / std::max(r1, 1e-300);
   if (!(r1 > std::numeric_limits<double>::epsilon()))
     throw Error(ErrorCode::kNoSolution,
                 "no stabilising solution: the stable deflating subspace has no [I; X] basis "
                 "(reciprocal condition of U1 " + fmt(r1) + "), the solution is unbounded");
-  const CMat Xc = lu1.solve(U2.transpose()).transpose();
+  const CMat Xc = lu1.solve_transposed(U2).transpose();
   const double imag = Xc.imag().norm(), real = Xc.real().norm();
   // A poorly determined subspace (eigenvalues near the circle) leaves an imaginary part;
   // the real part is refined and verified by the caller, so only nonsense is refused here.

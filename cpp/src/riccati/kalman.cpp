@@ -7,6 +7,7 @@
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
@@ -27,7 +28,7 @@ void check_filter_inputs(const Mat& A, const Mat& C, const Mat& RN) {
 Mat filter_gain(const Mat& P, const Mat& C, const Mat& RN) {
   Mat S = C * P * C.transpose() + RN;
   Mat PCt = P * C.transpose();
-  return S.ldlt().solve(PCt.transpose()).transpose();
+  return ldlt_solve_transposed(S, PCt).transpose();
 }
 
 }  // namespace
@@ -100,7 +101,7 @@ KalmanResult dlqe_limiting(const Mat& A, const Mat& Qp, const Mat& C, const Mat&
   check_shape(Qp, "Qp", A.rows(), A.rows());
   check_psd(Qp, "Qp");
   validate(opt);
-  Mat CtRinvC = C.transpose() * RN.ldlt().solve(C);
+  Mat CtRinvC = C.transpose() * ldlt_solve(RN, C);
   SdaIteration it(A.transpose(), 0.5 * (CtRinvC + CtRinvC.transpose()), Qp);
   Mat gain = filter_gain(it.H(), C, RN);
   KalmanResult res;

@@ -5,6 +5,7 @@
 
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/validate.hpp"
 
 namespace mt {
@@ -22,7 +23,7 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
   Mat rhs = BtX * A;
   if (S.size() != 0) rhs += S.transpose();
   const Mat W = R + BtX * B;
-  const Eigen::PartialPivLU<Mat> lu(W);
+  const Lu lu(W);
   res.K = B.cols() == 0 ? Mat(0, A.rows()) : Mat(lu.solve(rhs));
   const Mat closed = A - B * res.K;
   if (!res.K.allFinite() || !closed.allFinite())
@@ -72,7 +73,7 @@ LqrResult dlqr(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat
   if (N.size() != 0) {
     check_shape(N, "N", A.rows(), B.cols());
     check_finite(N, "N");
-    check_psd(Q - N * R.llt().solve(N.transpose()), "Q - N R^-1 N'");
+    check_psd(Q - N * Cholesky(R).solve_transposed(N), "Q - N R^-1 N'");
   }
   return dare_and_gain(A, B, Q, R, N, opt);
 }

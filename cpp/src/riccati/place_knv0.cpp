@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "minimax_track/linalg/decompositions.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/riccati/place_detail.hpp"
 
 namespace mt {
@@ -36,9 +37,9 @@ Mat complement(const Mat& Xr, long j, long k) {
 }
 
 double log_abs_det(const Mat& X) {
-  Eigen::PartialPivLU<Mat> lu(X);
+  Lu lu(X);
   double s = 0.0;
-  for (long i = 0; i < X.rows(); ++i) s += std::log(std::abs(lu.matrixLU()(i, i)));
+  for (long i = 0; i < X.rows(); ++i) s += std::log(std::abs(lu.factors()(i, i)));
   return s;  // -inf when singular
 }
 
