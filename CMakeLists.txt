@@ -99,14 +99,18 @@ target_link_libraries(minimax_track_core PUBLIC Threads::Threads)
 target_link_libraries(minimax_track_core PUBLIC ${CMAKE_DL_LIBS})
 # Unity batches: most of the core's compile time is GCC instantiating Eigen's templates
 # again in every file (the decompositions, 6-11 s each, are compiled once in
-# linalg/decompositions.cpp; the expression templates and products cannot be). 14 files per
-# batch (4 batches today, so both cores stay busy) halved the core's CPU time (measured:
-# 1296 s -> 691 s summed over the objects, 2 jobs on a loaded machine). The
-# code is the same (no flags change). A file-local helper must therefore have a name that
-# is unique in the core (or sit in a named namespace): a clash is a redefinition error,
-# and -DMT_UNITY_BUILD=OFF compiles file by file.
+# linalg/decompositions.cpp, LU and Cholesky in linalg/factorizations.cpp; the expression
+# templates and products cannot be). Batches halved the core's CPU time (measured: 1296 s ->
+# 691 s summed over the objects, 2 jobs on a loaded machine); 10 files per batch, with
+# decompositions.cpp (~50 s alone) compiled on its own, took 4 % less CPU than 14 per batch
+# (side by side, one core each: 195 / 219 s against 203 / 227 s) and the small batches fill
+# the cores to the end. The code is the same (no flags change). A file-local helper must
+# therefore have a name that is unique in the core (or sit in a named namespace): a clash is
+# a redefinition error, and -DMT_UNITY_BUILD=OFF compiles file by file.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/linalg/decompositions.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(minimax_track_core PROPERTIES UNITY_BUILD ${MT_UNITY_BUILD}
-                      UNITY_BUILD_BATCH_SIZE 14)
+                      UNITY_BUILD_BATCH_SIZE 10)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(minimax_track_core PRIVATE -Wall -Wextra)
 endif()
