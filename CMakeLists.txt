@@ -102,7 +102,7 @@ target_link_libraries(minimax_track_core PUBLIC ${CMAKE_DL_LIBS})
 # linalg/decompositions.cpp, LU and Cholesky in linalg/factorizations.cpp; the expression
 # templates and products cannot be). Batches halved the core's CPU time (measured: 1296 s ->
 # 691 s summed over the objects, 2 jobs on a loaded machine); 10 files per batch, with
-# decompositions.cpp (~50 s alone) compiled on its own, took 4 % less CPU than 14 per batch
+# decompositions.cpp (43-69 s alone) compiled on its own, took 4 % less CPU than 14 per batch
 # (side by side, one core each: 195 / 219 s against 203 / 227 s) and the small batches fill
 # the cores to the end. The code is the same (no flags change). A file-local helper must
 # therefore have a name that is unique in the core (or sit in a named namespace): a clash is

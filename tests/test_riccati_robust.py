@@ -213,7 +213,8 @@ def test_ctrl_c_interrupts_a_long_solve():
             mt.solve_dare(A, B, np.eye(n), np.eye(3), method="doubling")
     finally:
         timer.cancel()
-        signal.signal(signal.SIGINT, previous)
+        if previous is not None:  # None: the old handler was not Python's; it cannot be put back
+            signal.signal(signal.SIGINT, previous)
     # A full solve takes over 5 s on these machines; stopping within a few doublings of
     # the interrupt is well under 3 s even on a loaded machine.
     assert time.perf_counter() - t0 < 3

@@ -33,7 +33,7 @@ class TailBound {
         cw_.push_back(Vec(0));
         continue;
       }
-      cw_.push_back(llt.solve_lower_transposed(C).colwise().norm().transpose() / (1.0 - g.R));
+      cw_.push_back(llt.solve_lower_rhs_transposed(C).colwise().norm().transpose() / (1.0 - g.R));
     }
   }
   Mat operator()(const Mat& X) const {

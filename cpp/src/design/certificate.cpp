@@ -14,7 +14,7 @@ GameChannel game_channel(const Mat& phi, const Mat& B, const Mat& Bd, const Mat&
   g.A = phi - B * Kx2;
   // w = L' dd with Rd = L L': dd = L'^-1 w, so the input matrix is Bd L'^-1 = (L^-1 Bd')'.
   Cholesky rd(w.Rd);
-  g.B = rd.solve_lower_transposed(Bd).transpose();
+  g.B = rd.solve_lower_rhs_transposed(Bd).transpose();
   // Q2 >= 0 may be singular: its symmetric square root from the eigen-decomposition.
   const SymmetricEigen q2 = symmetric_eigen(w.Q2, true, "Q2");
   const Mat Q2h =

@@ -34,10 +34,10 @@ FiniteHorizon finite_horizon(const Design& D, const Mat& B, const Mat& Ru, const
     Mat WiP = lu.solve(Pn);  // (I + P M)^-1 P, symmetric in exact arithmetic
     Mat Pk = D.Q + D.phi.transpose() * WiP * D.phi;
     fh.P[k] = 0.5 * (Pk + Pk.transpose());
-    Vec Wis = lu.solve(Vec(fh.s.row(k + 1).transpose()));
+    Vec Wis = lu.solve_vector(fh.s.row(k + 1).transpose());
     fh.s.row(k) = (QH * dr.row(k).transpose() + D.phi.transpose() * Wis).transpose();
     fh.Kx2[k] = Ru_llt.solve(B.transpose() * WiP * D.phi);
-    fh.feedforward.row(k) = Ru_llt.solve(B.transpose() * Wis).transpose();
+    fh.feedforward.row(k) = Ru_llt.solve_vector(B.transpose() * Wis).transpose();
     if (!fh.P[k].allFinite())
       throw Error(ErrorCode::kBreakdown, "finite-horizon recursion overflowed at k = " +
                                              std::to_string(k));

@@ -176,7 +176,7 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   double g0 = 1.0;
   try {
     DareOptions dopt = opt.dare;
-    const DareResult lq = solve_dare_sda(phi, B * Cholesky(Ru).solve_transposed(B), Q, dopt);
+    const DareResult lq = solve_dare_sda(phi, B * Cholesky(Ru).solve_rhs_transposed(B), Q, dopt);
     converged_in(lq.iterations);
     const Mat& Pl = lq.X;
     double lam = hessian_gamma_sq(Pl, Bd, Rd);

@@ -25,8 +25,8 @@ const char* to_string(GammaFailure failure) {
 }
 
 Mat minimax_M(const Mat& B, const Mat& Bd, const Mat& Ru, const Mat& Rd, double gamma) {
-  Mat M = B * Cholesky(Ru).solve_transposed(B);
-  M -= (1.0 / (gamma * gamma)) * (Bd * Cholesky(Rd).solve_transposed(Bd));
+  Mat M = B * Cholesky(Ru).solve_rhs_transposed(B);
+  M -= (1.0 / (gamma * gamma)) * (Bd * Cholesky(Rd).solve_rhs_transposed(Bd));
   return 0.5 * (M + M.transpose());
 }
 
@@ -109,7 +109,7 @@ double hessian_min_eig(const Mat& P, const Mat& Bd, const Mat& Rd, double gamma)
 double hessian_gamma_sq(const Mat& P, const Mat& Bd, const Mat& Rd) {
   Cholesky L(Rd);
   Mat Hb = L.solve_lower(Bd.transpose() * P * Bd);
-  Hb = L.solve_lower_transposed(Hb);
+  Hb = L.solve_lower_rhs_transposed(Hb);
   return symmetric_eigen(0.5 * (Hb + Hb.transpose()), false, "Rd^-1/2 Bd' P Bd Rd^-1/2")
       .values.maxCoeff();
 }

@@ -25,7 +25,9 @@ void verify_design(const Plant& pl, const Weights& w, const DesignOptions& opt, 
   D.add(CheckName::kMdareResidual, mres, opt.dare.residual_tol, mres <= opt.dare.residual_tol,
         "relative residual of the MDARE P = Q + phi' P (I + M P)^-1 phi");
   const Mat IPM = In + D.P * D.M;
-  double rho_game = spectral_radius(Lu(IPM.transpose()).solve(D.phi));
+  // (The LU of the row-major transpose, as before factorizations.hpp: its own kernels round
+  // differently from Lu's column-major ones.)
+  double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
   D.add(CheckName::kGameRadius, rho_game, 1.0, rho_game < 1.0,
         "spectral radius of the game loop (I + M P)^-1 phi");
   double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);

@@ -2,13 +2,6 @@
 
 namespace mt {
 
-namespace {
-// Eigen solves a transposed right-hand side inside a larger expression into a temporary of
-// the right-hand side's storage, row-major; the rounding of the solve depends on it.
-template <class MatT>
-using RowMajorOf = Eigen::Matrix<typename MatT::Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-}  // namespace
-
 template <class MatT>
 LuOf<MatT>::LuOf(const MatT& A) : lu_(A) {}
 
@@ -18,9 +11,13 @@ MatT LuOf<MatT>::solve(const MatT& B) const {
 }
 
 template <class MatT>
-MatT LuOf<MatT>::solve_transposed(const MatT& B) const {
-  const RowMajorOf<MatT> X = lu_.solve(B.transpose());
-  return X;
+typename LuOf<MatT>::VecT LuOf<MatT>::solve_vector(const VecT& b) const {
+  return lu_.solve(b);
+}
+
+template <class MatT>
+typename LuOf<MatT>::RowMatT LuOf<MatT>::solve_rhs_transposed(const MatT& B) const {
+  return lu_.solve(B.transpose());
 }
 
 template <class MatT>
@@ -34,7 +31,7 @@ double LuOf<MatT>::rcond() const {
 }
 
 template <class MatT>
-const MatT& LuOf<MatT>::factors() const {
+const MatT& LuOf<MatT>::factors() const& {
   return lu_.matrixLU();
 }
 
@@ -47,16 +44,14 @@ bool Cholesky::ok() const { return llt_.info() == Eigen::Success; }
 
 Mat Cholesky::solve(const Mat& B) const { return llt_.solve(B); }
 
-Mat Cholesky::solve_transposed(const Mat& B) const {
-  const RowMajorOf<Mat> X = llt_.solve(B.transpose());
-  return X;
-}
+Vec Cholesky::solve_vector(const Vec& b) const { return llt_.solve(b); }
+
+RowMat Cholesky::solve_rhs_transposed(const Mat& B) const { return llt_.solve(B.transpose()); }
 
 Mat Cholesky::solve_lower(const Mat& B) const { return llt_.matrixL().solve(B); }
 
-Mat Cholesky::solve_lower_transposed(const Mat& B) const {
-  const RowMajorOf<Mat> X = llt_.matrixL().solve(B.transpose());
-  return X;
+RowMat Cholesky::solve_lower_rhs_transposed(const Mat& B) const {
+  return llt_.matrixL().solve(B.transpose());
 }
 
 Mat Cholesky::upper() const { return llt_.matrixU(); }
@@ -65,9 +60,8 @@ Mat Cholesky::upper_times(const Mat& X) const { return llt_.matrixU() * X; }
 
 Mat ldlt_solve(const Mat& A, const Mat& B) { return A.ldlt().solve(B); }
 
-Mat ldlt_solve_transposed(const Mat& A, const Mat& B) {
-  const RowMajorOf<Mat> X = A.ldlt().solve(B.transpose());
-  return X;
+RowMat ldlt_solve_rhs_transposed(const Mat& A, const Mat& B) {
+  return A.ldlt().solve(B.transpose());
 }
 
 }  // namespace mt

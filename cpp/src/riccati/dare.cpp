@@ -364,11 +364,11 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
         Lu Rlu(R);
         Mat Ad = A, Qd = Q;
         if (Sx.size()) {
-          Ad -= B * Rlu.solve_transposed(Sx);
-          Qd -= Sx * Rlu.solve_transposed(Sx);
+          Ad -= B * Rlu.solve_rhs_transposed(Sx);
+          Qd -= Sx * Rlu.solve_rhs_transposed(Sx);
           symmetrize(Qd);
         }
-        Mat G = m ? Mat(B * Rlu.solve_transposed(B)) : Mat::Zero(n, n);
+        Mat G = m ? Mat(B * Rlu.solve_rhs_transposed(B)) : Mat::Zero(n, n);
         symmetrize(G);
         run_doubling(Ad, G, Qd, opt, res);
       } else {

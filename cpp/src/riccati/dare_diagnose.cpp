@@ -40,8 +40,8 @@ std::string diagnose_problem(const Mat& A, const Mat& B, const Mat& Q, const Mat
   if (B.cols() == 0) return diagnose_modes(A, B, Q, circle);
   if (!(min_eig_relative(R) > tol.definite)) return "";
   Cholesky Rc(R);
-  Mat Ad = S.size() ? Mat(A - B * Rc.solve_transposed(S)) : A;
-  Mat Qd = S.size() ? Mat(Q - S * Rc.solve_transposed(S)) : Q;
+  Mat Ad = S.size() ? Mat(A - B * Rc.solve_rhs_transposed(S)) : A;
+  Mat Qd = S.size() ? Mat(Q - S * Rc.solve_rhs_transposed(S)) : Q;
   if (min_eig_relative(Qd) < -tol.definite) return "";
   return diagnose_modes(Ad, B, Qd, circle);
 }

@@ -102,7 +102,7 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
     throw Error(ErrorCode::kNoSolution,
                 "no stabilising solution: the stable deflating subspace has no [I; X] basis "
                 "(reciprocal condition of U1 " + fmt(r1) + "), the solution is unbounded");
-  const CMat Xc = lu1.solve_transposed(U2).transpose();
+  const CMat Xc = lu1.solve_rhs_transposed(U2).transpose();
   const double imag = Xc.imag().norm(), real = Xc.real().norm();
   // A poorly determined subspace (eigenvalues near the circle) leaves an imaginary part;
   // the real part is refined and verified by the caller, so only nonsense is refused here.

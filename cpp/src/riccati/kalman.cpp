@@ -28,7 +28,7 @@ void check_filter_inputs(const Mat& A, const Mat& C, const Mat& RN) {
 Mat filter_gain(const Mat& P, const Mat& C, const Mat& RN) {
   Mat S = C * P * C.transpose() + RN;
   Mat PCt = P * C.transpose();
-  return ldlt_solve_transposed(S, PCt).transpose();
+  return ldlt_solve_rhs_transposed(S, PCt).transpose();
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ LqrResult dlqr(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat
   if (N.size() != 0) {
     check_shape(N, "N", A.rows(), B.cols());
     check_finite(N, "N");
-    check_psd(Q - N * Cholesky(R).solve_transposed(N), "Q - N R^-1 N'");
+    check_psd(Q - N * Cholesky(R).solve_rhs_transposed(N), "Q - N R^-1 N'");
   }
   return dare_and_gain(A, B, Q, R, N, opt);
 }

@@ -9,6 +9,7 @@ using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
 using CMat = Eigen::MatrixXcd;
 using CVec = Eigen::VectorXcd;
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// Spectral radius max |eig(A)|. A must be square.
 double spectral_radius(const Mat& A);

@@ -9,7 +9,6 @@
 
 namespace mt {
 
-using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// A non-owning row-major view of a signal over time (rows samples of cols entries). The
 /// data must outlive the simulation. rows == 0 means "absent" (zero).
