@@ -9,7 +9,6 @@
 
 namespace mt {
 
-
 /// A non-owning row-major view of a signal over time (rows samples of cols entries). The
 /// data must outlive the simulation. rows == 0 means "absent" (zero).
 struct Series {
