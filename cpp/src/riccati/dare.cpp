@@ -261,8 +261,7 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   const bool refine = res.method != "doubling" || ev.residual > std::max(kRefineResidual, rounding) ||
                       res.breakdown_condition > 1e6;
   for (int k = 0; refine && k < kMaxRefinements && std::isfinite(ev.residual); ++k) {
-    check_cancelled();
-    factor();
+    factor();  // polls for Ctrl-C first
     if (!solvable()) break;
     Mat Xn = newton_step(ev, res.X, *stein);
     DareEvaluation en = evaluate_dare(A, B, Q, R, S, Xn);
