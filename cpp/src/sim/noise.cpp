@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -105,6 +107,14 @@ Noise Noise::gaussian(const Mat& covariance) {
   const SymmetricEigen es =
       symmetric_eigen(0.5 * (covariance + covariance.transpose()), true, "noise covariance");
   nz.factor = es.vectors * es.values.cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  std::vector<long> column(nz.dim, -1);
+  for (long i = 0; i < nz.dim; ++i)
+    for (long j = 0; j < nz.dim; ++j) {
+      if (nz.factor(i, j) == 0.0) continue;  // exactly: every other term is then a zero
+      if (column[i] >= 0) return nz;         // two in this row: the dense product
+      column[i] = j;
+    }
+  nz.column = std::move(column);
   return nz;
 }
 
@@ -127,6 +137,11 @@ void Noise::add_sample(Rng& rng, double* out, Vec& scratch) const {
       return;
     case Kind::kGaussian: {
       for (long i = 0; i < dim; ++i) scratch(i) = rng.normal();
+      if (!column.empty()) {
+        for (long i = 0; i < dim; ++i)
+          if (column[i] >= 0) out[i] += factor(i, column[i]) * scratch(column[i]);
+        return;
+      }
       Eigen::Map<Vec> o(out, dim);
       o.noalias() += factor * scratch;
       return;

@@ -1,7 +1,8 @@
 // Monte Carlo in lockstep lanes: any number of lanes (and threads) gives every realisation
 // bit for bit, and realisation i is simulate() with realisation_seed(seed, i). The plant has
 // 37 states, so the packed products have two panels and a partial last block; 11
-// realisations make groups of 4, 2 and 1 lanes.
+// realisations make groups of 4, 2 and 1 lanes. First: a diagonal noise covariance's
+// samples skip the factor's product and give the same bits as that product.
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -9,12 +10,28 @@
 
 #include "check.hpp"
 #include "minimax_track/sim/monte_carlo.hpp"
+#include "minimax_track/sim/noise.hpp"
 #include "minimax_track/sim/simulate.hpp"
 #include "support.hpp"
 
 using mt::Mat;
 
 MT_TEST_MAIN {
+  {
+    // Not in ascending order (the factor is then a permuted diagonal), with a zero variance
+    // (a zero row); a dense covariance keeps the product.
+    mt::Vec c(6);
+    c << 3.0, 0.5, 0.0, 2.0, 1e-6, 7.0;
+    const mt::Noise diag = mt::Noise::gaussian(c.asDiagonal().toDenseMatrix());
+    CHECK(long(diag.column.size()) == 6 && diag.column[2] == -1);
+    mt::Noise dense_path = diag;
+    dense_path.column.clear();
+    const mt::RowMat a = diag.samples(500, 9, 1), b = dense_path.samples(500, 9, 1);
+    CHECK((a.array() == b.array()).all());
+    CHECK(a.col(2).isZero(0.0) && !a.col(5).isZero(0.0));
+    const Mat S = Mat::Random(4, 4);
+    CHECK(mt::Noise::gaussian(S * S.transpose() + Mat::Identity(4, 4)).column.empty());
+  }
   const long n = 37, m = 3, nd = 2, p = 9, r = 2;
   std::srand(7);
   const Mat A = 0.9 * Mat::Identity(n, n) + 0.01 * Mat::Random(n, n);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "minimax_track/linalg/linalg.hpp"
 
@@ -35,6 +36,12 @@ struct Noise {
   Kind kind = Kind::kNone;
   long dim = 0;
   Mat factor;  ///< Gaussian: dim x dim with factor factor' = covariance
+  /// Gaussian, when each row of the factor has at most one nonzero (a diagonal covariance
+  /// gives a diagonal factor, or a permuted one when its entries are not in ascending
+  /// order): that entry's column for each row (-1: a zero row); empty otherwise. add_sample
+  /// then scales one normal per entry instead of multiplying by the factor: the same numbers
+  /// (the product's other terms are exact zeros) without its O(dim^2) work.
+  std::vector<long> column;
   Vec bound;   ///< uniform: dim half-widths >= 0
 
   /// Gaussian from a symmetric positive semidefinite covariance (checked). The factor is
