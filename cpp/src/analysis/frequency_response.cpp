@@ -1,6 +1,7 @@
 #include "minimax_track/analysis/frequency_response.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <limits>
 #include <utility>
@@ -15,52 +16,101 @@ namespace mt {
 FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D)
     : D_(D.cast<std::complex<double>>()) {
   if (A.rows() == 0) {
-    T_.resize(0, 0);
-    Bt_.resize(0, B.cols());
-    Ct_.resize(C.rows(), 0);
+    Tr_.resize(0, 0);
+    Ti_.resize(0, 0);
+    Btr_.resize(0, B.cols());
+    Bti_.resize(0, B.cols());
+    Ctr_.resize(C.rows(), 0);
+    Cti_.resize(C.rows(), 0);
     return;
   }
   CMat T, U;
   if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
     throw Error(ErrorCode::kBreakdown, "frequency response: the complex Schur form of A did not converge");
-  T_ = T;
-  Bt_ = U.adjoint() * B.cast<std::complex<double>>();
-  Ct_ = C.cast<std::complex<double>>() * U;
+  Tr_ = T.real();
+  Ti_ = T.imag();
+  const CMat Bt = U.adjoint() * B.cast<std::complex<double>>();
+  Btr_ = Bt.real();
+  Bti_ = Bt.imag();
+  const CMat Ct = C.cast<std::complex<double>>() * U;
+  Ctr_ = Ct.real();
+  Cti_ = Ct.imag();
+  poles_ = T.diagonal();
 }
 
 CMat FrequencyResponse::at(double w) const {
-  const long n = T_.rows();
-  if (n == 0 || Bt_.cols() == 0 || Ct_.rows() == 0) return D_;  // G = D (no empty products)
-  const std::complex<double> z = std::polar(1.0, w);
-  // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
-  // n x n matrix is formed: O(n^2 m) per frequency. Plain loops: at these sizes (n in the
-  // tens, m a few) Eigen's per-row products cost more in dispatch than in arithmetic (issue
-  // 14: they were half of sigma_max). At a pole 1 / 0 makes the response non-finite.
-  const long m = Bt_.cols();
-  RowCMat X(n, m);
-  for (long i = n - 1; i >= 0; --i) {
-    std::complex<double>* xi = &X(i, 0);
-    const std::complex<double>* ti = &T_(i, 0);
-    for (long c = 0; c < m; ++c) xi[c] = Bt_(i, c);
-    for (long k = i + 1; k < n; ++k) {
-      const std::complex<double> t = ti[k];
-      const std::complex<double>* xk = &X(k, 0);
-      for (long c = 0; c < m; ++c) xi[c] += t * xk[c];
-    }
-    // 1 / d as conj(d) / |d|^2 (no libgcc complex division) where |d|^2 neither overflows
-    // nor underflows; the general division otherwise (|T_ii| ~ 1e200 in the fuzz).
-    const std::complex<double> d = z - T_(i, i);
-    const double d2 = std::norm(d);
-    const std::complex<double> inv = d2 > 1e-290 && d2 < 1e290 ? std::conj(d) / d2 : 1.0 / d;
-    for (long c = 0; c < m; ++c) xi[c] *= inv;
-  }
-  CMat G = D_;
-  G.noalias() += Ct_.lazyProduct(X);
+  CMat G;
+  at(w, G);
   return G;
 }
 
+void FrequencyResponse::at(double w, CMat& G) const {
+  const long n = Tr_.rows(), m = Btr_.cols(), p = Ctr_.rows();
+  G = D_;
+  if (n == 0 || m == 0 || p == 0) return;  // G = D (no empty products)
+  const double zr = std::cos(w), zi = std::sin(w);  // e^{jw}, as std::polar(1, w)
+  // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
+  // n x n matrix is formed: O(n^2 m) per frequency. X's real parts, then its imaginary
+  // parts, row by row. Each complex product is written out as (ac - bd, ad + bc), the
+  // rounding of std::complex's for finite operands (no FMA in the baseline build); at a pole
+  // 1 / 0 makes the response non-finite all the same.
+  Vec work(2 * n * m + 2 * p);
+  double* xr = work.data();
+  double* xi = xr + n * m;
+  for (long i = n - 1; i >= 0; --i) {
+    double* ar = xr + i * m;
+    double* ai = xi + i * m;
+    const double* tr = &Tr_(i, 0);
+    const double* ti = &Ti_(i, 0);
+    for (long c = 0; c < m; ++c) ar[c] = Btr_(i, c), ai[c] = Bti_(i, c);
+    for (long k = i + 1; k < n; ++k) {
+      const double a = tr[k], b = ti[k];
+      const double* kr = xr + k * m;
+      const double* ki = xi + k * m;
+      for (long c = 0; c < m; ++c) {
+        const double re = a * kr[c] - b * ki[c], im = a * ki[c] + b * kr[c];
+        ar[c] += re;
+        ai[c] += im;
+      }
+    }
+    // 1 / d as conj(d) / |d|^2 where |d|^2 neither overflows nor underflows; the general
+    // division otherwise (|T_ii| ~ 1e200 in the fuzz).
+    const double dr = zr - tr[i], di = zi - ti[i], d2 = dr * dr + di * di;
+    double vr, vi;
+    if (d2 > 1e-290 && d2 < 1e290) {
+      vr = dr / d2, vi = -di / d2;
+    } else {
+      const std::complex<double> v = 1.0 / std::complex<double>(dr, di);
+      vr = v.real(), vi = v.imag();
+    }
+    for (long c = 0; c < m; ++c) {
+      const double re = ar[c] * vr - ai[c] * vi, im = ar[c] * vi + ai[c] * vr;
+      ar[c] = re;
+      ai[c] = im;
+    }
+  }
+  // G = D + Ct X, a column at a time: column k of Ct times X(k, c), down G's column.
+  double* gr = xi + n * m;
+  double* gi = gr + p;
+  for (long c = 0; c < m; ++c) {
+    for (long i = 0; i < p; ++i) gr[i] = D_(i, c).real(), gi[i] = D_(i, c).imag();
+    for (long k = 0; k < n; ++k) {
+      const double a = xr[k * m + c], b = xi[k * m + c];
+      const double* cr = &Ctr_(0, k);
+      const double* ci = &Cti_(0, k);
+      for (long i = 0; i < p; ++i) {
+        const double re = cr[i] * a - ci[i] * b, im = cr[i] * b + ci[i] * a;
+        gr[i] += re;
+        gi[i] += im;
+      }
+    }
+    for (long i = 0; i < p; ++i) G(i, c) = {gr[i], gi[i]};
+  }
+}
+
 double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
-  const CMat G = at(w);
+  CMat G;
+  at(w, G);
   if (G.size() == 0) {
     if (u) *u = CVec::Zero(G.cols());
     if (y) *y = CVec::Zero(G.rows());

@@ -2,6 +2,7 @@
 // forms and dense frequency sweeps, the removal of unit-circle modes the transfer function
 // does not see, and the refusal of those it does.
 #include <cmath>
+#include <complex>
 #include <random>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "minimax_track/analysis/frequency_response.hpp"
 #include "minimax_track/analysis/hinf_norm.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/factorizations.hpp"
 
 using mt::Mat;
 using mt_test::error_of;
@@ -43,6 +45,42 @@ double dense_max(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {
 }  // namespace
 
 MT_TEST_MAIN {
+  // The frequency response from the Schur form against C (zI - A)^-1 B + D by a complex LU
+  // of zI - A. Both are backward stable: they agree to about n eps cond(zI - A) relative to
+  // |D| + |C| |(zI - A)^-1 B| (50 n eps cond: the constant covers the Schur form's own
+  // backward error, a few n eps, and the products' sums).
+  {
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> freq(0.0, kPi);
+    for (int trial = 0; trial < 40; ++trial) {
+      const int n = trial % 23, m = trial % 7, p = (trial / 2) % 6;
+      const Mat A = random_stable(n, gen, 0.2 + 0.75 * (trial % 4) / 3.0);
+      const Mat B = mt_test::gaussian(n, m, gen), C = mt_test::gaussian(p, n, gen);
+      const Mat D = mt_test::gaussian(p, m, gen);
+      const mt::FrequencyResponse G(A, B, C, D);
+      for (int k = 0; k < 3; ++k) {
+        const double w = k == 0 ? 0.0 : freq(gen);
+        const std::complex<double> z = std::polar(1.0, w);
+        mt::CMat Z = -A.cast<std::complex<double>>();
+        Z.diagonal().array() += z;
+        const mt::CMat Bc = B.cast<std::complex<double>>();
+        const mt::CMat X = n ? mt::ComplexLu(Z).solve(Bc) : mt::CMat(0, m);
+        const mt::CMat ref = C.cast<std::complex<double>>() * X + D.cast<std::complex<double>>();
+        const double cond = n ? Z.norm() * mt::ComplexLu(Z).inverse().norm() : 1.0;
+        const double scale = D.norm() + C.norm() * X.norm();
+        const mt::CMat got = G.at(w);
+        CHECK(got.rows() == p && got.cols() == m);
+        CHECK((got - ref).norm() <= 50.0 * (n + 1) * 2.2e-16 * cond * scale + 1e-300);
+      }
+    }
+    // On a pole of the circle the response is not finite and sigma_max is +Inf.
+    Mat A = Mat::Zero(2, 2);
+    A.diagonal() << 1.0, 0.5;
+    const mt::FrequencyResponse G(A, Mat::Ones(2, 1), Mat::Ones(1, 2), scalar(0.0));
+    CHECK(!G.at(0.0).allFinite());
+    CHECK(std::isinf(G.sigma_max(0.0)));
+    CHECK(std::isfinite(G.sigma_max(1.0)));
+  }
   // 1 / (z - a): |G| = 1 / |e^{jw} - a|, largest at w = 0 for a > 0 and at pi for a < 0.
   for (double a : {0.5, -0.5, 0.9}) {
     auto r = mt::hinf_norm(scalar(a), scalar(1.0), scalar(1.0), scalar(0.0));

@@ -17,21 +17,26 @@ class FrequencyResponse {
 
   /// G(e^{jw}), p x m; w in rad/sample. Undefined (Inf) where e^{jw} is an eigenvalue of A.
   CMat at(double w) const;
+  /// The same into G (resized; no allocation when it has the size already).
+  void at(double w, CMat& G) const;
 
   /// sigma_max(G(e^{jw})); with u / y: the right (input) and left (output) unit singular
   /// vectors that belong to it. +Inf (and zero vectors) where e^{jw} is a pole.
   double sigma_max(double w, CVec* u = nullptr, CVec* y = nullptr) const;
 
   /// The eigenvalues of A (the diagonal of its Schur form).
-  CVec poles() const { return T_.diagonal(); }
+  CVec poles() const { return poles_; }
 
  private:
-  using RowCMat = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic,
-                                Eigen::RowMajor>;
-  // T = U^H A U (upper triangular), Bt = U^H B, Ct = C U. Row-major T and Bt: the back
-  // substitution of (zI - T) X = Bt reads row i of T and the rows below i of X contiguously.
-  RowCMat T_, Bt_;
-  CMat Ct_, D_;
+  // T = U^H A U (upper triangular), Bt = U^H B, Ct = C U, each as its real and imaginary
+  // parts: the loops then do real arithmetic, which vectorises, where std::complex products
+  // test every result for NaN (C99 Annex G) and do not. Row-major T and Bt: the back
+  // substitution of (zI - T) X = Bt reads row i of T and the rows below i of X contiguously;
+  // column-major Ct: G = D + Ct X adds Ct's column k times row k of X.
+  RowMat Tr_, Ti_, Btr_, Bti_;
+  Mat Ctr_, Cti_;
+  CMat D_;
+  CVec poles_;
 };
 
 /// Checks that (A, B, C, D) is a state-space quadruple: A n x n, B n x m, C p x n, D p x m,
