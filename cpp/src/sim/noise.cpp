@@ -27,17 +27,23 @@ Rng::Rng(std::uint64_t seed, std::uint64_t stream) {
   for (auto& s : s_) s = splitmix64(x);
 }
 
-std::uint64_t Rng::next() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
+namespace {
+// One xoshiro256** step, inlined into the normal draws (out of line, the call was a third of
+// a draw's instructions).
+__attribute__((always_inline)) inline std::uint64_t xoshiro_next(std::uint64_t (&s)[4]) {
+  const std::uint64_t result = rotl(s[1] * 5, 7) * 9;
+  const std::uint64_t t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = rotl(s[3], 45);
   return result;
 }
+}  // namespace
+
+std::uint64_t Rng::next() { return xoshiro_next(s_); }
 
 double Rng::uniform() { return double(next() >> 11) * 0x1.0p-53; }
 
@@ -73,7 +79,7 @@ double Rng::normal() {
   // uniform (high bits); about 99% of samples are accepted at the first test.
   const ZigTables& z = zig();
   for (;;) {
-    const std::uint64_t b = next();
+    const std::uint64_t b = xoshiro_next(s_);
     const int i = int(b & (kZigBlocks - 1));
     const double u = 2.0 * (double(b >> 11) * 0x1.0p-53) - 1.0;
     if (std::abs(u) < z.ratio[i]) return u * z.X[i];
