@@ -39,15 +39,9 @@ FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, c
 }
 
 CMat FrequencyResponse::at(double w) const {
-  CMat G;
-  at(w, G);
-  return G;
-}
-
-void FrequencyResponse::at(double w, CMat& G) const {
   const long n = Tr_.rows(), m = Btr_.cols(), p = Ctr_.rows();
-  G = D_;
-  if (n == 0 || m == 0 || p == 0) return;  // G = D (no empty products)
+  CMat G = D_;
+  if (n == 0 || m == 0 || p == 0) return G;  // G = D (no empty products)
   const double zr = std::cos(w), zi = std::sin(w);  // e^{jw}, as std::polar(1, w)
   // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
   // n x n matrix is formed: O(n^2 m) per frequency. X's real parts, then its imaginary
@@ -106,11 +100,11 @@ void FrequencyResponse::at(double w, CMat& G) const {
     }
     for (long i = 0; i < p; ++i) G(i, c) = {gr[i], gi[i]};
   }
+  return G;
 }
 
 double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
-  CMat G;
-  at(w, G);
+  const CMat G = at(w);
   if (G.size() == 0) {
     if (u) *u = CVec::Zero(G.cols());
     if (y) *y = CVec::Zero(G.rows());

@@ -17,8 +17,6 @@ class FrequencyResponse {
 
   /// G(e^{jw}), p x m; w in rad/sample. Undefined (Inf) where e^{jw} is an eigenvalue of A.
   CMat at(double w) const;
-  /// The same into G (resized; no allocation when it has the size already).
-  void at(double w, CMat& G) const;
 
   /// sigma_max(G(e^{jw})); with u / y: the right (input) and left (output) unit singular
   /// vectors that belong to it. +Inf (and zero vectors) where e^{jw} is a pole.
