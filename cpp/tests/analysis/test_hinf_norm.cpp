@@ -64,7 +64,9 @@ MT_TEST_MAIN {
         mt::CMat Z = -A.cast<std::complex<double>>();
         Z.diagonal().array() += z;
         const mt::CMat Bc = B.cast<std::complex<double>>();
-        const mt::CMat X = n ? mt::ComplexLu(Z).solve(Bc) : mt::CMat(0, m);
+        // (No solve with an empty side: Eigen's triangular solve then binds a reference to
+        // its null data, which UBSan reports.)
+        const mt::CMat X = n && m ? mt::ComplexLu(Z).solve(Bc) : mt::CMat::Zero(n, m);
         const mt::CMat ref = C.cast<std::complex<double>>() * X + D.cast<std::complex<double>>();
         const double cond = n ? Z.norm() * mt::ComplexLu(Z).inverse().norm() : 1.0;
         const double scale = D.norm() + C.norm() * X.norm();
