@@ -13,6 +13,18 @@
 
 namespace mt {
 
+namespace {
+
+// (re, im) = a b for complex a = (ar, ai), b = (br, bi): (ar br - ai bi, ar bi + ai br), the
+// rounding of std::complex's product for finite operands (no FMA in the baseline build)
+// without its NaN test (C99 Annex G), which keeps loops of it scalar.
+inline void complex_product(double ar, double ai, double br, double bi, double& re, double& im) {
+  re = ar * br - ai * bi;
+  im = ar * bi + ai * br;
+}
+
+}  // namespace
+
 FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D)
     : D_(D.cast<std::complex<double>>()) {
   if (A.rows() == 0) {
@@ -45,9 +57,7 @@ CMat FrequencyResponse::at(double w) const {
   const double zr = std::cos(w), zi = std::sin(w);  // e^{jw}, as std::polar(1, w)
   // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
   // n x n matrix is formed: O(n^2 m) per frequency. X's real parts, then its imaginary
-  // parts, row by row. Each complex product is written out as (ac - bd, ad + bc), the
-  // rounding of std::complex's for finite operands (no FMA in the baseline build); at a pole
-  // 1 / 0 makes the response non-finite all the same.
+  // parts, row by row. At a pole 1 / 0 makes the response non-finite.
   Vec work(2 * n * m + 2 * p);
   double* xr = work.data();
   double* xi = xr + n * m;
@@ -62,7 +72,8 @@ CMat FrequencyResponse::at(double w) const {
       const double* kr = xr + k * m;
       const double* ki = xi + k * m;
       for (long c = 0; c < m; ++c) {
-        const double re = a * kr[c] - b * ki[c], im = a * ki[c] + b * kr[c];
+        double re, im;
+        complex_product(a, b, kr[c], ki[c], re, im);
         ar[c] += re;
         ai[c] += im;
       }
@@ -77,11 +88,7 @@ CMat FrequencyResponse::at(double w) const {
       const std::complex<double> v = 1.0 / std::complex<double>(dr, di);
       vr = v.real(), vi = v.imag();
     }
-    for (long c = 0; c < m; ++c) {
-      const double re = ar[c] * vr - ai[c] * vi, im = ar[c] * vi + ai[c] * vr;
-      ar[c] = re;
-      ai[c] = im;
-    }
+    for (long c = 0; c < m; ++c) complex_product(ar[c], ai[c], vr, vi, ar[c], ai[c]);
   }
   // G = D + Ct X, a column at a time: column k of Ct times X(k, c), down G's column.
   double* gr = xi + n * m;
@@ -93,7 +100,8 @@ CMat FrequencyResponse::at(double w) const {
       const double* cr = &Ctr_(0, k);
       const double* ci = &Cti_(0, k);
       for (long i = 0; i < p; ++i) {
-        const double re = cr[i] * a - ci[i] * b, im = cr[i] * b + ci[i] * a;
+        double re, im;
+        complex_product(cr[i], ci[i], a, b, re, im);
         gr[i] += re;
         gi[i] += im;
       }

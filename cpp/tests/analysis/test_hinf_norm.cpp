@@ -3,6 +3,7 @@
 // does not see, and the refusal of those it does.
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -72,7 +73,8 @@ MT_TEST_MAIN {
         const double scale = D.norm() + C.norm() * X.norm();
         const mt::CMat got = G.at(w);
         CHECK(got.rows() == p && got.cols() == m);
-        CHECK((got - ref).norm() <= 50.0 * (n + 1) * 2.2e-16 * cond * scale + 1e-300);
+        CHECK((got - ref).norm() <=
+              50.0 * (n + 1) * std::numeric_limits<double>::epsilon() * cond * scale + 1e-300);
       }
     }
     // On a pole of the circle the response is not finite and sigma_max is +Inf.
