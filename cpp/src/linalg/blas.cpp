@@ -29,10 +29,6 @@ using DgeconFn = void (*)(const char*, const int*, const double*, const int*, co
 using DgeesFn = void (*)(const char*, const char*, int (*)(const double*, const double*),
                          const int*, double*, const int*, int*, double*, double*, double*,
                          const int*, double*, const int*, int*, int*);
-using Cplx = std::complex<double>;  // Fortran's complex*16 has the same layout
-using ZgeesFn = void (*)(const char*, const char*, int (*)(const Cplx*), const int*, Cplx*,
-                         const int*, int*, Cplx*, Cplx*, const int*, Cplx*, const int*, double*,
-                         int*, int*);
 using DggevFn = void (*)(const char*, const char*, const int*, double*, const int*, double*,
                          const int*, double*, double*, double*, double*, const int*, double*,
                          const int*, double*, const int*, int*);
@@ -47,7 +43,6 @@ struct BlasBackend {
   DgetrsFn dgetrs = nullptr;
   DgeconFn dgecon = nullptr;
   DgeesFn dgees = nullptr;
-  ZgeesFn zgees = nullptr;
   DggevFn dggev = nullptr;
   BlasInfo info;
 };
@@ -119,7 +114,6 @@ void load_blas(const std::string& path, const std::string& prefix, long min_size
     b->dgetrs = blas_symbol<DgetrsFn>(lib, prefix + "dgetrs_", path);
     b->dgecon = blas_symbol<DgeconFn>(lib, prefix + "dgecon_", path);
     b->dgees = blas_symbol<DgeesFn>(lib, prefix + "dgees_", path);
-    b->zgees = blas_symbol<ZgeesFn>(lib, prefix + "zgees_", path);
     b->dggev = blas_symbol<DggevFn>(lib, prefix + "dggev_", path);
   } catch (...) {
     delete b;
@@ -177,13 +171,15 @@ bool lapack_real_schur(const BlasBackend* b, const Mat& S, Mat& T, Mat* U) {
 }  // namespace
 
 bool real_schur(const Mat& S, Mat& T, Mat& U) {
-  if (!S.allFinite()) return false;  // as complex_schur
+  // NaN or Inf: no Schur form, and LAPACK's QR sweeps would spin to their iteration cap
+  // (measured: 27 s at n = 120).
+  if (!S.allFinite()) return false;
   const BlasBackend* b = blas_backend_for(S.rows());
   return b ? lapack_real_schur(b, S, T, &U) : eigen_real_schur(S, T, U);
 }
 
 bool real_schur(const Mat& S, Mat& T) {
-  if (!S.allFinite()) return false;
+  if (!S.allFinite()) return false;  // as above
   const BlasBackend* b = blas_backend_for(S.rows());
   return b ? lapack_real_schur(b, S, T, nullptr) : eigen_real_schur(S, T);
 }
@@ -208,32 +204,16 @@ Eigen::VectorXcd schur_eigenvalues(const Mat& T) {
 }
 
 bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
-  // NaN or Inf: no Schur form, and LAPACK's QR sweeps would spin to their iteration cap
-  // (measured: 27 s at n = 120).
-  if (!S.allFinite()) return false;
-  const BlasBackend* b = blas_backend_for(S.rows());
-  if (!b) return eigen_complex_schur(S, T, U);
-  const int n = int(S.rows());
-  T = S.cast<Cplx>();
-  U.resize(n, n);
-  Eigen::VectorXcd w(n);
-  Eigen::VectorXd rwork(n);
-  int sdim = 0, info = 0, lwork = -1;
-  Cplx query = 0.0;
-  b->zgees("V", "N", nullptr, &n, T.data(), &n, &sdim, w.data(), U.data(), &n, &query, &lwork,
-           rwork.data(), nullptr, &info);
-  lwork = std::max(2 * n, int(query.real()));
-  Eigen::VectorXcd work(lwork);
-  b->zgees("V", "N", nullptr, &n, T.data(), &n, &sdim, w.data(), U.data(), &n, work.data(),
-           &lwork, rwork.data(), nullptr, &info);
-  // Deflated subdiagonal entries are zeros in LAPACK's T; cleared so that callers may rely
-  // on an exactly triangular T whichever library made it.
-  T.triangularView<Eigen::StrictlyLower>().setZero();
-  return info == 0;
+  // From the real Schur form (NaN or Inf refused there): a real QR iteration, LAPACK's or
+  // Eigen's, costs about a quarter of zgees' complex one (issue 14: 4x at n = 60).
+  Mat Tr, Ur;
+  if (!real_schur(S, Tr, Ur)) return false;
+  complex_from_real_schur(Tr, Ur, T, U);
+  return true;
 }
 
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
-  if (!F.allFinite() || !E.allFinite()) return false;  // as complex_schur
+  if (!F.allFinite() || !E.allFinite()) return false;  // as real_schur
   const BlasBackend* b = blas_backend_for(F.rows());
   if (!b) return eigen_generalized_eigenvalues(F, E, alpha, beta);
   const int n = int(F.rows()), one = 1;
@@ -249,7 +229,7 @@ bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta)
   b->dggev("N", "N", &n, A.data(), &n, B.data(), &n, ar.data(), ai.data(), beta.data(), &none,
            &one, &none, &one, work.data(), &lwork, &info);
   alpha.resize(n);
-  for (int i = 0; i < n; ++i) alpha(i) = Cplx(ar(i), ai(i));
+  for (int i = 0; i < n; ++i) alpha(i) = std::complex<double>(ar(i), ai(i));
   return info == 0;
 }
 

@@ -101,8 +101,42 @@ bool eigen_real_schur(const Mat& S, Mat& T) {
   return true;
 }
 
-bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U) {
-  return schur_factors(Eigen::ComplexSchur<CMat>(S.cast<std::complex<double>>()), T, U);
+void complex_from_real_schur(const Mat& T, const Mat& U, CMat& Tc, CMat& Uc) {
+  using Cplx = std::complex<double>;
+  const long n = T.rows();
+  Tc = T.cast<Cplx>();
+  Uc = U.cast<Cplx>();
+  for (long m = 1; m < n; ++m) {
+    const double c = T(m, m - 1);
+    if (c == 0.0) continue;
+    // B = [a b; c d] has the eigenvector v = [lambda - d; c]: with G the unitary matrix whose
+    // first row is v^H / |v|, G B G^H is upper triangular with lambda first.
+    const double a = T(m - 1, m - 1), b = T(m - 1, m), d = T(m, m);
+    const double p = 0.5 * (a - d);
+    const Cplx root = std::sqrt(Cplx(p * p + b * c, 0.0));
+    const Cplx mu = p >= 0.0 ? p + root : p - root;  // lambda - d, without cancellation
+    const double r = std::hypot(std::abs(mu), c);
+    const Cplx cs = mu / r;
+    const double sn = c / r;
+    // Rows m-1, m from column m-1 on: G = [conj(cs) sn; -sn cs].
+    for (long j = m - 1; j < n; ++j) {
+      const Cplx x = Tc(m - 1, j), y = Tc(m, j);
+      Tc(m - 1, j) = std::conj(cs) * x + sn * y;
+      Tc(m, j) = cs * y - sn * x;
+    }
+    // Columns m-1, m of rows 0..m (and all of U's): times G^H = [cs -sn; sn conj(cs)].
+    auto right = [&](CMat& X, long rows) {
+      for (long i = 0; i < rows; ++i) {
+        const Cplx x = X(i, m - 1), y = X(i, m);
+        X(i, m - 1) = cs * x + sn * y;
+        X(i, m) = std::conj(cs) * y - sn * x;
+      }
+    };
+    right(Tc, m + 1);
+    right(Uc, n);
+    Tc(m, m - 1) = 0.0;
+  }
+  Tc.triangularView<Eigen::StrictlyLower>().setZero();
 }
 
 bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {

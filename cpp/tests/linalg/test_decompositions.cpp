@@ -84,9 +84,29 @@ MT_TEST_MAIN {
   for (long j = 0; j < 7; ++j)
     for (long i = j + 2; i < 7; ++i) below = std::max(below, std::abs(T(i, j)));
   CHECK(below == 0.0);
+  // The complex form from the real one: T exactly triangular, U unitary, the same
+  // eigenvalues (A has complex pairs), and a 2 x 2 block with real eigenvalues (not
+  // standardised, as neither library leaves one) made triangular too.
   CMat Tc, Uc;
-  CHECK(mt::eigen_complex_schur(A, Tc, Uc));
+  mt::complex_from_real_schur(T, U, Tc, Uc);
   CHECK((Uc * Tc * Uc.adjoint() - Ac).norm() <= kTol * A.norm());
+  CHECK((Uc.adjoint() * Uc - CMat::Identity(7, 7)).norm() <= kTol);
+  CHECK(Tc.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+  const Eigen::VectorXcd from_real = mt::eigenvalues(A, "A");
+  long pairs = 0;
+  for (long i = 0; i < 7; ++i) {
+    pairs += std::abs(Tc(i, i).imag()) > 1e-3;
+    double nearest = INFINITY;
+    for (long j = 0; j < 7; ++j) nearest = std::min(nearest, std::abs(Tc(i, i) - from_real(j)));
+    CHECK(nearest <= kTol * A.norm());
+  }
+  CHECK(pairs >= 2);  // the test exercised the rotations
+  Mat Tb(3, 3), Ub = Mat::Identity(3, 3);
+  Tb << 1.0, 2.0, 0.5, 3.0, -1.0, 0.25, 0.0, 0.0, 4.0;  // eigenvalues +-sqrt(7) and 4
+  mt::complex_from_real_schur(Tb, Ub, Tc, Uc);
+  CHECK((Uc * Tc * Uc.adjoint() - Tb.cast<std::complex<double>>()).norm() <= kTol * Tb.norm());
+  CHECK(Tc(1, 0) == 0.0 && std::abs(std::abs(Tc(0, 0).real()) - std::sqrt(7.0)) <= kTol);
+  CHECK(std::abs(Tc(0, 0).imag()) <= kTol && std::abs(Tc(1, 1).real() + Tc(0, 0).real()) <= kTol);
 
   // NaN: the QR iterations stop at their cap and say so, naming the matrix and its size.
   Mat bad = A;

@@ -71,10 +71,10 @@ bool real_schur(const Mat& S, Mat& T);
 /// 2 x 2 block (where T(i+1, i) != 0). Preconditions: T quasi-triangular, as real_schur gives.
 Eigen::VectorXcd schur_eigenvalues(const Mat& T);
 
-/// The complex Schur form S = U T U^H of a real S (U unitary, T upper triangular), by
-/// LAPACK's zgees when the BLAS is loaded and S has at least min_size rows, else Eigen's
-/// ComplexSchur (several times slower at n ~ 60: issue 14). Returns false when the QR
-/// iteration did not converge or S is not finite. Preconditions: S square.
+/// The complex Schur form S = U T U^H of a real S (U unitary, T upper triangular): the
+/// real one of real_schur, its 2 x 2 blocks then made triangular (complex_from_real_schur).
+/// Returns false when the QR iteration did not converge or S is not finite.
+/// Preconditions: S square.
 bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 
 /// The generalized eigenvalues lambda_i = alpha_i / beta_i of the pencil F - lambda E

@@ -61,13 +61,17 @@ ComplexSvd svd(const CMat& A, int options);
 /// Singular values of a complex matrix, largest first.
 Vec singular_values(const CMat& A);
 
-/// Eigen's real (S = U T U', T quasi-triangular) and complex (S = U T U^H) Schur forms;
-/// false when the QR iteration did not converge. Callers use blas.hpp's real_schur and
-/// complex_schur, which call LAPACK instead for large matrices; these are their fallbacks
-/// (here, so that EigenSolver and the Schur forms share one compiled RealSchur).
+/// Eigen's real Schur form S = U T U' (T quasi-triangular); false when the QR iteration did
+/// not converge. Callers use blas.hpp's real_schur, which calls LAPACK instead for large
+/// matrices; this is its fallback (here, so that EigenSolver and the Schur form share one
+/// compiled RealSchur).
 bool eigen_real_schur(const Mat& S, Mat& T, Mat& U);
 bool eigen_real_schur(const Mat& S, Mat& T);  // T alone (no U accumulated)
-bool eigen_complex_schur(const Mat& S, CMat& T, CMat& U);
+/// The complex Schur form S = Uc Tc U^H from a real one S = U T U' (as real_schur gives):
+/// each 2 x 2 block of T is made triangular by one complex rotation, O(n) per block (a
+/// real QR iteration costs about a quarter of a complex one). Tc is exactly upper triangular.
+/// Preconditions: T quasi-triangular (nothing below its first subdiagonal), U square.
+void complex_from_real_schur(const Mat& T, const Mat& U, CMat& Tc, CMat& Uc);
 /// Eigen's QZ: the generalized eigenvalues alpha_i / beta_i of the pencil (F, E); false when
 /// the iteration did not converge. The fallback of blas.hpp's generalized_eigenvalues.
 bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
