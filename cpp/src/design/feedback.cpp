@@ -1,5 +1,7 @@
 #include "minimax_track/design/feedback.hpp"
 
+#include <cmath>
+
 #include "minimax_track/design/step_error.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/lqr.hpp"
@@ -9,7 +11,10 @@ namespace mt {
 
 namespace {
 
-Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D) {
+// The gain, and the spectral radius of A - B K1 when the method has already computed it
+// from the same matrix (NaN otherwise).
+Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D, double& radius) {
+  radius = NAN;
   const long n = pl.n(), m = pl.m();
   switch (opt.feedback) {
     case FeedbackMethod::kLqr: {
@@ -18,6 +23,9 @@ Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D) {
       LqrResult lq = dlqr(pl.A, pl.B, Q1, R1, Mat(), opt.dare);
       D.add(CheckName::kK1DareResidual, lq.dare.residual, opt.dare.residual_tol, true,
             "relative residual of the step-1 LQR Riccati equation");
+      // dlqr's eigenvalues are of A - B K, formed as phi is below (each unit's inlined
+      // product may round the last bit differently): no second eigenvalue problem.
+      radius = lq.E.size() ? lq.E.cwiseAbs().maxCoeff() : 0.0;
       return lq.K;
     }
     case FeedbackMethod::kPoles:
@@ -34,9 +42,11 @@ Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D) {
 
 void step1_feedback(const Plant& pl, const DesignOptions& opt, Design& D) {
   // Only the gain's own errors carry the step's name (as they always have).
-  D.K1 = in_step("step 1 (stabilising feedback)", [&] { return stabilising_gain(pl, opt, D); });
+  double rho_phi = NAN;
+  D.K1 = in_step("step 1 (stabilising feedback)",
+                 [&] { return stabilising_gain(pl, opt, D, rho_phi); });
   D.phi = pl.A - pl.B * D.K1;
-  double rho_phi = spectral_radius(D.phi);
+  if (std::isnan(rho_phi)) rho_phi = spectral_radius(D.phi);
   D.add(CheckName::kPhiRadius, rho_phi, 1.0, rho_phi < 1.0, "spectral radius of phi = A - B K1");
   if (!(rho_phi < 1.0))
     throw Error(ErrorCode::kAssumption, "K1 does not stabilise (A, B): spectral radius of "

@@ -79,7 +79,10 @@ void step2_filter(const Plant& pl, const Weights& w, const DesignOptions& opt, D
                     : "relative residual of the filter Riccati equation");
   const Mat Ia = Mat::Identity(na, na);
   double rho_real = spectral_radius(Aa * (Ia - kf.Lf * Ca));
-  double rho_design = spectral_radius(Adesign * (Ia - kf.Lf * Ca));
+  // Designed on the plant's model (the default), the two error dynamics are one matrix.
+  double rho_design = opt.estimator == EstimatorModel::kPlant
+                          ? rho_real
+                          : spectral_radius(Adesign * (Ia - kf.Lf * Ca));
   // With marginal = allow the marginal modes stay at |lambda| = 1 by design.
   bool allow = opt.marginal == MarginalPolicy::kAllow && !D.marginal_modes.empty();
   D.add(CheckName::kEstimatorRadius, rho_real, 1.0,

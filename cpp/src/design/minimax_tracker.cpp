@@ -88,7 +88,7 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   // (4) phi2 = phi - B Kx2 stable with the control alone
   Mat W = Mat::Identity(n, n) + M * P;
   Mat Kx2 = Cholesky(Ru).solve(B.transpose() * P * Lu(W).solve(phi));
-  double rho2 = spectral_radius(phi - B * Kx2);
+  const double rho2 = t.phi2_radius = spectral_radius(phi - B * Kx2);
   set_margin(GammaFailure::kPhi2Stable, 1.0 - rho2);
   if (!(rho2 < 1.0))
     return fail(GammaFailure::kPhi2Stable, rho2, "phi - B Kx2 not stable: spectral radius " + fmt(rho2));

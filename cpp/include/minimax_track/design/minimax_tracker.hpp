@@ -39,6 +39,7 @@ struct GammaTrial {
   /// decided: the gamma search re-checks such a trial when it bounds the result.
   bool stopped_early = false;
   int doublings = 0;  ///< the MDARE's doublings, when it converged
+  double phi2_radius = NAN;  ///< rho(phi - B Kx2), when condition (4) was reached
   /// Margin of each condition (index: GammaFailure - 1; > 0 where it holds), NaN where it was
   /// not reached or not measurable. What the search interpolates (gamma_search.hpp):
   /// (1) 1 - rho((I + M P)^-1 phi), (2) lambda_min/|lambda|_max(P) + tol.solution_psd,
