@@ -23,6 +23,26 @@ inline void complex_product(double ar, double ai, double br, double bi, double& 
   im = ar * bi + ai * br;
 }
 
+// True when t I - W is positive definite (W Hermitian): then lambda_max(W) < t, to rounding.
+// Cholesky without pivoting, O(k^3 / 6) for k x k, against a Hermitian eigenproblem.
+bool below(const CMat& W, double t) {
+  const long k = W.rows();
+  CMat L = -W;
+  L.diagonal().array() += t;
+  for (long j = 0; j < k; ++j) {
+    double d = L(j, j).real();
+    for (long i = 0; i < j; ++i) d -= std::norm(L(j, i));
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    for (long r = j + 1; r < k; ++r) {
+      std::complex<double> x = L(r, j);
+      for (long i = 0; i < j; ++i) x -= L(r, i) * std::conj(L(j, i));
+      L(r, j) = x / d;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D)
@@ -112,6 +132,14 @@ CMat FrequencyResponse::at(double w) const {
 }
 
 double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
+  return largest_singular_value(w, -1.0, u, y);
+}
+
+double FrequencyResponse::sigma_max_above(double w, double level) const {
+  return largest_singular_value(w, level, nullptr, nullptr);
+}
+
+double FrequencyResponse::largest_singular_value(double w, double level, CVec* u, CVec* y) const {
   const CMat G = at(w);
   if (G.size() == 0) {
     if (u) *u = CVec::Zero(G.cols());
@@ -137,11 +165,14 @@ double FrequencyResponse::sigma_max(double w, CVec* u, CVec* y) const {
   const double scale = std::max(G.real().cwiseAbs().maxCoeff(), G.imag().cwiseAbs().maxCoeff());
   if (scale == 0.0) return 0.0;
   const CMat Gs = G / scale;
-  if (G.rows() == 1 || G.cols() == 1) return scale * Gs.norm();
-  // The largest eigenvalue of the smaller Gram matrix: sigma_max^2 to relative rounding (only
-  // small singular values lose digits by squaring), several times cheaper than a complex SVD.
+  const double frobenius = scale * Gs.norm();  // >= sigma_max
+  if (G.rows() == 1 || G.cols() == 1 || frobenius <= level) return frobenius;
   const CMat W = Gs.rows() < Gs.cols() ? CMat(Gs.lazyProduct(Gs.adjoint()))
                                         : CMat(Gs.adjoint().lazyProduct(Gs));
+  // level < frobenius, so (level / scale)^2 < |Gs|_F^2 <= rows x cols does not overflow.
+  if (level > 0.0 && below(W, (level / scale) * (level / scale))) return level;
+  // The largest eigenvalue of the smaller Gram matrix: sigma_max^2 to relative rounding (only
+  // small singular values lose digits by squaring), several times cheaper than a complex SVD.
   const Vec ev = hermitian_eigen(W, false, "the Gram matrix of G(e^jw)").values;
   return scale * std::sqrt(std::max(0.0, ev(W.rows() - 1)));
 }

@@ -152,8 +152,9 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   const CVec poles = G.poles();
 
   double lb = 0.0, w_peak = 0.0;
+  // Each search below only needs the frequencies above its best so far (sigma_max_above).
   auto raise_to = [&](double w) {
-    const double s = G.sigma_max(w);
+    const double s = G.sigma_max_above(w, lb);
     if (s > lb) lb = s, w_peak = w;
   };
   for (double w : start_frequencies(poles)) raise_to(w);
@@ -181,7 +182,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
       const std::vector<double> w = crossings(A, B, C, D, gamma);
       double best = 0.0, w_best = 0.0;
       for (size_t i = 0; i + 1 < w.size(); ++i) {
-        const double mid = 0.5 * (w[i] + w[i + 1]), s = G.sigma_max(mid);
+        const double mid = 0.5 * (w[i] + w[i + 1]), s = G.sigma_max_above(mid, best);
         if (s > best) best = s, w_best = mid;
       }
       if (best <= gamma) { converged = true; break; }  // no crossing left (or only false ones)
@@ -196,7 +197,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     const std::vector<double> sweep = sweep_frequencies(poles, w_peak);
     double smax = 0.0, w_smax = 0.0;
     for (double w : sweep) {
-      const double s = G.sigma_max(w);
+      const double s = G.sigma_max_above(w, smax);
       if (s > smax) smax = s, w_smax = w;
     }
     out.sweep_max = smax;

@@ -75,6 +75,15 @@ MT_TEST_MAIN {
         CHECK(got.rows() == p && got.cols() == m);
         CHECK((got - ref).norm() <=
               50.0 * (n + 1) * std::numeric_limits<double>::epsilon() * cond * scale + 1e-300);
+        // sigma_max_above: sigma_max itself above the level, a value at or below it below.
+        // Levels 1e-6 relative away from sigma_max decide the same whatever the rounding of
+        // the Gram matrix (~eps |G|^2): below by |G|_F or by the Cholesky test, above exactly.
+        const double s = G.sigma_max(w);
+        for (double f : {0.0, 0.3, 0.999999, 1.000001, 3.0}) {
+          const double level = f * s, a = G.sigma_max_above(w, level);
+          if (s > level && f < 1.0) CHECK(a == s);
+          else CHECK(a <= level);
+        }
       }
     }
     // On a pole of the circle the response is not finite and sigma_max is +Inf.

@@ -22,10 +22,18 @@ class FrequencyResponse {
   /// vectors that belong to it. +Inf (and zero vectors) where e^{jw} is a pole.
   double sigma_max(double w, CVec* u = nullptr, CVec* y = nullptr) const;
 
+  /// sigma_max(G(e^{jw})) when it exceeds `level`, else a value <= level: for searches that
+  /// only need the frequencies above their current best. Below the level, the Hermitian
+  /// eigenproblem is skipped when |G|_F or a Cholesky factor of level^2 I - G^H G shows it.
+  double sigma_max_above(double w, double level) const;
+
   /// The eigenvalues of A (the diagonal of its Schur form).
   CVec poles() const { return poles_; }
 
  private:
+  // sigma_max; when level >= 0 and it is not above level, possibly a bound <= level instead.
+  double largest_singular_value(double w, double level, CVec* u, CVec* y) const;
+
   // T = U^H A U (upper triangular), Bt = U^H B, Ct = C U, each as its real and imaginary
   // parts: the loops then do real arithmetic, which vectorises, where std::complex products
   // test every result for NaN (C99 Annex G) and do not. Row-major T and Bt: the back
