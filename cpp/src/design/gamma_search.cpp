@@ -135,8 +135,21 @@ void shrink_bracket(const std::vector<GammaTrial>& log, long& lo, long& hi, doub
 
 }  // namespace
 
+LqTracker solve_lq_tracker(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
+                           const Mat& Ru, const Mat& Rd, const DareOptions& opt) {
+  LqTracker lq;
+  try {
+    lq.dare = solve_dare_sda(phi, minimax_M(B, Bd, Ru, Rd, INFINITY), Q, opt);
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::kCancelled) throw;
+    lq.error = std::current_exception();
+  }
+  return lq;
+}
+
 GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
-                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt) {
+                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt,
+                               const LqTracker* given_lq) {
   GammaSearchResult res;
   // Trials may stop their MDARE's doubling early when it does not settle (a trial without a
   // stabilising solution otherwise runs to the cap: twice a feasible one). That is a
@@ -174,15 +187,12 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   // Start from the Hessian's bound at gamma = inf: P grows as gamma falls, so
   // gamma^2 Rd > Bd' P_lqr Bd is necessary. That gives a good first bracket.
   double g0 = 1.0;
-  try {
-    DareOptions dopt = opt.dare;
-    const DareResult lq = solve_dare_sda(phi, B * Cholesky(Ru).solve_rhs_transposed(B), Q, dopt);
-    converged_in(lq.iterations);
-    const Mat& Pl = lq.X;
-    double lam = hessian_gamma_sq(Pl, Bd, Rd);
+  const LqTracker lq = given_lq ? LqTracker() : solve_lq_tracker(phi, B, Bd, Q, Ru, Rd, opt.dare);
+  const LqTracker& lqt = given_lq ? *given_lq : lq;
+  if (!lqt.error) {  // else start from gamma = 1
+    converged_in(lqt.dare.iterations);
+    double lam = hessian_gamma_sq(lqt.dare.X, Bd, Rd);
     if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
-  } catch (const Error& e) {
-    if (e.code() == ErrorCode::kCancelled) throw;  // any other failure: start from gamma = 1
   }
   g0 = std::min(std::max(g0, opt.gamma_min), opt.gamma_max);
   double g = g0 * 1.01;

@@ -118,7 +118,8 @@ namespace {
 
 // The gamma of the design: opt.gamma when given, else the search's smallest feasible gamma
 // times opt.gamma_margin. Fills D.gamma, smallest_gamma, P, Kx2, M, gamma_log.
-void choose_gamma(const Plant& pl, const Weights& w, const DesignOptions& opt, Design& D) {
+void choose_gamma(const Plant& pl, const Weights& w, const DesignOptions& opt, const LqTracker& lq,
+                  Design& D) {
   auto at = [&](double g) {
     GammaTrial t = evaluate_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, g, opt, &D.P, &D.Kx2, &D.M);
     D.gamma_log.push_back(t);
@@ -134,7 +135,7 @@ void choose_gamma(const Plant& pl, const Weights& w, const DesignOptions& opt, D
     return;
   }
   GammaSearchResult gs = in_step("step 5 (gamma search)", [&] {
-    return search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt);
+    return search_gamma(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt, &lq);
   });
   D.gamma = D.smallest_gamma = gs.gamma;
   D.P = gs.P;
@@ -155,10 +156,11 @@ void choose_gamma(const Plant& pl, const Weights& w, const DesignOptions& opt, D
 
 // KS2 of the LQ tracker (gamma = inf, M = B Ru^-1 B') by E9's closed form
 // S2 = -T (I - T)^-2 Q Hr: the yardstick of the feedforward_amplification check.
-Mat lq_ramp_feedforward(const Design& D, const Mat& B, const Weights& w, const DareOptions& dopt) {
+Mat lq_ramp_feedforward(const Design& D, const Mat& B, const Weights& w, const LqTracker& lq) {
   const long n = D.phi.rows();
+  if (lq.error) std::rethrow_exception(lq.error);
   const Mat M = minimax_M(B, D.Bd, w.Ru, w.Rd, INFINITY);
-  const Mat P = solve_dare_sda(D.phi, M, D.Q, dopt).X;
+  const Mat& P = lq.dare.X;
   const Mat M2 = Lu(Mat::Identity(n, n) + P * M).solve(Mat::Identity(n, n));
   const Mat T = D.phi.transpose() * M2;
   Lu imt(Mat::Identity(n, n) - T);
@@ -189,9 +191,9 @@ std::string edge_of_feasibility_advice(const Design& D, const Check& amp) {
 // LQ tracker's KS2 (gamma = inf), so that neither fast sampling nor a slow mode that
 // gamma does not move raises a false alarm. A warning, not an error.
 void check_feedforward_amplification(const Plant& pl, const Weights& w, const DesignOptions& opt,
-                                     Design& D) {
+                                     const LqTracker& lq, Design& D) {
   const Mat KS2_lq = in_step("step 5 (LQ reference of the ramp feedforward)",
-                             [&] { return lq_ramp_feedforward(D, pl.B, w, opt.dare); });
+                             [&] { return lq_ramp_feedforward(D, pl.B, w, lq); });
   const double ref = KS2_lq.norm(), now = D.KS2.norm();
   const double amp = ref > 0.0 ? now / ref : (now > 0.0 ? INFINITY : 1.0);
   const double limit = opt.tol.feedforward_amplification;
@@ -213,7 +215,9 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   D.Bd << pl.G, -pl.B * D.Bplus * pl.G;
   D.Q = pl.Cr.transpose() * w.Q2 * pl.Cr;
   D.Hr = pl.Cr.transpose() * ldlt_solve(pl.Cr * pl.Cr.transpose(), Mat::Identity(r, r));
-  choose_gamma(pl, w, opt, D);
+  // gamma = inf: the search's first bracket and the ramp check's yardstick (one solve).
+  const LqTracker lq = solve_lq_tracker(D.phi, pl.B, D.Bd, D.Q, w.Ru, w.Rd, opt.dare);
+  choose_gamma(pl, w, opt, lq, D);
 
   Mat IPM = In + D.P * D.M;
   double c_ipm = condition_estimate(IPM);
@@ -252,7 +256,7 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   Mat BtM2 = pl.B.transpose() * D.M2;
   D.KS1 = Ru.solve(BtM2 * D.S1);
   D.KS2 = Ru.solve(BtM2 * D.S2);
-  check_feedforward_amplification(pl, w, opt, D);
+  check_feedforward_amplification(pl, w, opt, lq, D);
 }
 
 }  // namespace mt

@@ -17,9 +17,11 @@
 // closes it with one trial on the other side of the root. Every trial is logged.
 #pragma once
 
+#include <exception>
 #include <vector>
 
 #include "minimax_track/design/minimax_tracker.hpp"
+#include "minimax_track/riccati/dare.hpp"
 
 namespace mt {
 
@@ -29,13 +31,25 @@ struct GammaSearchResult {
   std::vector<GammaTrial> log;
 };
 
+/// The LQ tracker's Riccati solution (gamma = inf: M = B Ru^-1 B'), which the search starts
+/// from and step 5's ramp-feedforward check measures against: solved once per design.
+/// `error` holds the solve's failure (then `dare` is empty); the cancellation is rethrown.
+struct LqTracker {
+  DareResult dare;
+  std::exception_ptr error;
+};
+LqTracker solve_lq_tracker(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
+                           const Mat& Ru, const Mat& Rd, const DareOptions& opt);
+
 /// Smallest feasible gamma to a relative opt.gamma_tol: on return gamma is feasible (all four
 /// conditions) and a logged trial at or above gamma (1 - gamma_tol) is infeasible, unless
 /// gamma = opt.gamma_min is feasible. Preconditions: phi stable, weights valid (checked by
 /// design()). Throws kInfeasible when no gamma up to opt.gamma_max is feasible (the message
-/// gives the last failed condition).
+/// gives the last failed condition). `lq`: solve_lq_tracker's result for these data, when the
+/// caller has it (solved here otherwise).
 GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat& Q,
-                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt);
+                               const Mat& Ru, const Mat& Rd, const DesignOptions& opt,
+                               const LqTracker* lq = nullptr);
 
 struct GammaProposal {
   double gamma = 0.0;
