@@ -129,6 +129,23 @@ def test_gamma_is_smallest_feasible(case):
     assert D2.gamma == 2 * D.gamma and len(D2.gamma_log) == 1
 
 
+def test_gamma_search_stays_above_the_lq_bound(case):
+    """P grows as gamma falls, so gamma^2 Rd > Bd' P_lq Bd is necessary (P_lq: gamma = inf):
+    no trial is spent below that bound, and when the first trial is feasible the next one
+    tries the bound itself (issue 14). The bound here comes from scipy's DARE."""
+    plant, w, D = case
+    P_lq = sla.solve_discrete_are(D.phi, plant.B, D.Q, w.Ru)
+    L = np.linalg.cholesky(w.Rd)
+    Hb = np.linalg.solve(L, np.linalg.solve(L, D.Bd.T @ P_lq @ D.Bd).T)
+    bound = np.sqrt(np.linalg.eigvalsh(0.5 * (Hb + Hb.T)).max())
+    gammas = [t["gamma"] for t in D.gamma_log]
+    # 1e-9: the two Riccati solutions (doubling, and scipy's Schur method) agree to ~1e-12
+    assert min(gammas) >= bound * (1 - 1e-9)
+    assert D.gamma > bound
+    if D.gamma_log[0]["feasible"]:
+        assert gammas[1] == pytest.approx(bound, rel=1e-9)
+
+
 def closed_loop_numpy(plant, D, r, d, steps):
     """Reference loop of the final law (17) with the current-estimate filter (no noise)."""
     n, nd = plant.n, plant.nd

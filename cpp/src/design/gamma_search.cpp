@@ -186,13 +186,13 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   auto last = [&] { return long(res.log.size()) - 1; };
   // Start from the Hessian's bound at gamma = inf: P grows as gamma falls, so
   // gamma^2 Rd > Bd' P_lqr Bd is necessary. That gives a good first bracket.
-  double g0 = 1.0;
+  double g0 = 1.0, lower = 0.0;  // lower: the bound, when the LQ solve gave one
   const LqTracker lq = given_lq ? LqTracker() : solve_lq_tracker(phi, B, Bd, Q, Ru, Rd, opt.dare);
   const LqTracker& lqt = given_lq ? *given_lq : lq;
   if (!lqt.error) {  // else start from gamma = 1
     converged_in(lqt.dare.iterations);
     double lam = hessian_gamma_sq(lqt.dare.X, Bd, Rd);
-    if (lam > 0.0 && std::isfinite(lam)) g0 = std::sqrt(lam);
+    if (lam > 0.0 && std::isfinite(lam)) g0 = lower = std::sqrt(lam);
   }
   g0 = std::min(std::max(g0, opt.gamma_min), opt.gamma_max);
   double g = g0 * 1.01;
@@ -220,11 +220,19 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   }
   hi = last();
   // Down by factors of 4 from the lowest feasible trial hi until one fails (lo), or gamma_min
-  // is feasible (false).
+  // is feasible (false); but no lower than the LQ bound (every gamma below it is infeasible):
+  // a step that would pass it tries the bound itself, once. There the Hessian usually fails
+  // by a margin that the interpolation then uses (the random plants' smallest gammas lie
+  // within 0.001-2 % above it; 160 designs: 1310 -> 1184 trials).
   auto bracket_below = [&] {
     double g = res.log[hi].gamma;
+    bool bound_tried = false;
     while (g > opt.gamma_min) {
       g = std::max(g / 4.0, opt.gamma_min);
+      if (!bound_tried && lower > g && lower < res.log[hi].gamma * (1.0 - opt.gamma_tol)) {
+        g = lower;
+        bound_tried = true;
+      }
       if (!trial(g)) {
         lo = last();
         return true;

@@ -1,6 +1,7 @@
 // The smallest feasible gamma of step 5 (Section V; ERRATA N3, N4). Feasibility is taken to
 // be monotone in gamma (as the paper's bisection does). The search brackets it by factors of
-// 4 from the LQ tracker's Hessian bound, then shrinks the bracket [lo, hi] (lo infeasible,
+// 4 from the LQ tracker's Hessian bound (P grows as gamma falls, so no gamma below it is
+// feasible, and none is tried: going down, the bound itself is tried first), then shrinks the bracket [lo, hi] (lo infeasible,
 // hi feasible) until hi - lo <= gamma_tol hi, proposing each trial by:
 //   1. when lo's failed condition has a margin there (GammaTrial::margins), that condition
 //      binds: the root of the inverse quadratic interpolation through the three trials where
