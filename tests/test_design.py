@@ -298,6 +298,30 @@ def _double_integrator(dt=0.1, slow_mode=False):
     return plant, weights
 
 
+def test_edge_of_feasibility_design_is_verified():
+    """Near the smallest gamma I - T is nearly singular (cond ~ 1e7 here) and S2 ~ (I - T)^-2
+    is large: E9's identities hold there to a backward residual of rounding size, which the
+    design's check measures (relative to the terms' norms). Residuals relative to the
+    right-hand sides alone reached 1.1e-8 at this plant's smallest gamma and failed a correct
+    design. Computed here in numpy, at the search's gamma and at eleven just above it."""
+    plant, weights = _double_integrator(dt=0.03)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the edge-of-feasibility warning
+        edge = mt.design(plant, weights)
+        designs = [edge] + [mt.design(plant, weights, gamma=edge.gamma * (1 + k * 1e-7))
+                            for k in range(1, 12)]
+    n = plant.n
+    for D in designs:
+        assert D.report["e9_residual"]["ok"]
+        ImT, QH = np.eye(n) - D.T, D.Q @ D.Hr
+        S12 = D.S1 - D.S2
+        a = np.linalg.norm(ImT @ S12 - QH) / (np.linalg.norm(ImT) * np.linalg.norm(S12) + np.linalg.norm(QH))
+        b = np.linalg.norm(ImT @ (ImT @ D.S2) + D.T @ QH) / (
+            np.linalg.norm(ImT) ** 2 * np.linalg.norm(D.S2) + np.linalg.norm(D.T) * np.linalg.norm(QH))
+        # 1e-10: a backward residual of these 2 x 2 products is a few eps; measured <= 1.5e-12
+        assert max(a, b) < 1e-10
+
+
 def test_edge_of_feasibility_is_warned_and_gamma_margin_cures_it():
     """At the smallest gamma the game loop has an eigenvalue near 1, so I - T is nearly
     singular and KS2 ~ T (I - T)^-2 explodes: a ramp is then tracked with an error of

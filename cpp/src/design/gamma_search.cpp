@@ -38,10 +38,15 @@ double search_margin(const GammaTrial& t, GammaFailure c) {
 }
 
 // Root of the interpolation through the trials (of `log`) nearest to it by |margin of c|:
-// inverse quadratic through three (gamma as a quadratic in the margin, at margin 0), else
-// the secant through two; NaN without two such trials. Far from the root the margins curve
-// (the Hessian's grows like gamma^2), which the secant follows only slowly (160 random
-// designs, n = 4-30: 1346 -> 1308 trials, the same gammas to gamma_tol; the quadrotor: 11).
+// for the Hessian, inverse quadratic through three (gamma as a quadratic in the margin, at
+// margin 0), else the secant through two; NaN without two such trials. Far from the root
+// the Hessian's margin curves (it grows like gamma^2), which the secant follows only slowly
+// (160 random designs, n = 4-30: 1346 -> 1308 trials; the quadrotor: 11). The two radii
+// are maxima over eigenvalues: the largest modulus passes from one eigenvalue to another as
+// gamma moves (the double integrator: a mode near 0.93 dominates until the pair that meets
+// the circle overtakes it, near 1.06 gamma_min), so only the two trials nearest the root
+// are likely on one branch, and a quadratic through a third extrapolated far into the
+// gammas without a stabilising solution.
 double interpolated_root(const std::vector<GammaTrial>& log, GammaFailure c) {
   const GammaTrial* t[3] = {nullptr, nullptr, nullptr};  // by |margin|, smallest first
   for (const GammaTrial& trial : log) {
@@ -56,7 +61,7 @@ double interpolated_root(const std::vector<GammaTrial>& log, GammaFailure c) {
   if (!t[0] || !t[1]) return NAN;
   const double g0 = t[0]->gamma, g1 = t[1]->gamma;
   const double f0 = search_margin(*t[0], c), f1 = search_margin(*t[1], c);
-  if (t[2]) {
+  if (t[2] && c == GammaFailure::kHessian) {
     const double g2 = t[2]->gamma, f2 = search_margin(*t[2], c);
     if (f0 != f1 && f0 != f2 && f1 != f2) {
       const double x = g0 * f1 * f2 / ((f0 - f1) * (f0 - f2)) +
@@ -71,7 +76,7 @@ double interpolated_root(const std::vector<GammaTrial>& log, GammaFailure c) {
 }  // namespace
 
 GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial& lo,
-                            const GammaTrial& hi, double gamma_tol, bool bisect) {
+                            const GammaTrial& hi, double gamma_tol, bool bisect, bool upper_half) {
   GammaProposal p;
   const double a = lo.gamma, b = hi.gamma;
   // An estimate at an end (the root just inside it) is kept, and moved inside below.
@@ -96,6 +101,8 @@ GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial
         p.binding = c;
       }
     }
+    p.extrapolated = in_bracket(x);
+    if (p.extrapolated && upper_half) x = std::max(x, 0.5 * (a + b));
   }
   p.interpolated = in_bracket(x);
   if (!p.interpolated) x = 0.5 * (a + b);
@@ -110,21 +117,26 @@ namespace {
 // proposals of propose_gamma; trial(g) runs and logs one trial, true when feasible. The
 // safeguard: an interpolating step is trusted while either the bracket halves every two steps
 // or the binding margin halves every step (superlinear convergence from one side, which the
-// next proposal's inside-the-bracket rule then closes).
+// next proposal's inside-the-bracket rule then closes). Once an extrapolation from the
+// feasible side has landed where nothing is measured (no stabilising solution, or P not
+// >= 0), the later ones stay in the bracket's upper half: such a trial costs up to the
+// doubling cap and moves the bracket's lower end only (the double integrator: 26 -> 19
+// trials).
 template <class Trial>
 void shrink_bracket(const std::vector<GammaTrial>& log, long& lo, long& hi, double gamma_tol,
                     Trial&& trial) {
   std::vector<double> widths{log[hi].gamma - log[lo].gamma};
   double best = INFINITY;
-  bool bisect = false;
+  bool bisect = false, cautious = false;
   for (int k = 0; k < 200; ++k) {
     const GammaTrial &a = log[lo], &b = log[hi];
     if (!(b.gamma - a.gamma > gamma_tol * b.gamma)) break;
-    const GammaProposal p = propose_gamma(log, a, b, gamma_tol, bisect);
+    const GammaProposal p = propose_gamma(log, a, b, gamma_tol, bisect, cautious);
     const bool feasible = trial(p.gamma);  // may grow log: a and b are not used after it
     (feasible ? hi : lo) = long(log.size()) - 1;
     const GammaTrial& t = log.back();
     const double f = measures(t, p.binding) ? std::abs(search_margin(t, p.binding)) : INFINITY;
+    cautious = cautious || (p.extrapolated && !feasible && !measures(t, p.binding));
     widths.push_back(log[hi].gamma - log[lo].gamma);
     const size_t w = widths.size();
     const bool halved = w >= 3 && widths[w - 1] <= 0.5 * widths[w - 3];

@@ -59,13 +59,20 @@ void verify_design(const Plant& pl, const Weights& w, const DesignOptions& opt, 
   double pmin = min_eig_relative(D.P);
   D.add(CheckName::kPMinEig, pmin, -tol.solution_psd, pmin >= -tol.solution_psd,
         "lambda_min/|lambda|_max of P");
-  // E9: (S1 - S2) = (I - T)^-1 Q Hr and -S2 = T (I - T)^-2 Q Hr, as residuals.
-  const Mat ImT = In - D.T, QH = D.Q * D.Hr;
-  double e9a = rel(ImT * (D.S1 - D.S2), QH);
-  double e9b = rel(-ImT * ImT * D.S2, D.T * QH);
+  // E9: (I - T)(S1 - S2) = Q Hr and -(I - T)^2 S2 = T Q Hr, as backward residuals (relative
+  // to the terms' norms, as the Z residual): near the smallest gamma I - T is nearly
+  // singular and S2 ~ (I - T)^-2 large, so that residuals relative to the right-hand sides
+  // measured cond(I - T) eps instead (a correct design failed at 1e-8), which the
+  // cond_I_minus_T check and the feedforward_amplification warning already report.
+  const Mat ImT = In - D.T, QH = D.Q * D.Hr, D12 = D.S1 - D.S2, TQH = D.T * QH;
+  const double nImT = ImT.norm();
+  double e9a = (ImT * D12 - QH).norm() / std::max(nImT * D12.norm() + QH.norm(), 1e-300);
+  double e9b = (ImT * (ImT * D.S2) + TQH).norm() /
+               std::max(nImT * nImT * D.S2.norm() + D.T.norm() * QH.norm(), 1e-300);
   double e9 = std::max(e9a, e9b);
   D.add(CheckName::kE9Residual, e9, tol.identity, e9 <= tol.identity,
-        "residual of ERRATA E9's identities for S1, S2");
+        "backward residual of ERRATA E9's identities (I - T)(S1 - S2) = Q Hr and "
+        "-(I - T)^2 S2 = T Q Hr, relative to the terms' norms");
   // Zero steady-state error with exact estimates: Cr (I - A + B Kx)^-1 B Kr = I and
   // Cr (I - A + B Kx)^-1 (B Kd + G) = 0.
   Mat Acl = In - pl.A + pl.B * D.Kx;

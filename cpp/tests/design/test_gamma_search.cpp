@@ -84,6 +84,38 @@ MT_TEST_MAIN {
     CHECK(p.binding == GammaFailure::kPhi2Stable && std::abs(p.gamma - 3.0) <= 1e-15 * 3.0);
   }
 
+  {
+    // lo without a margin (no stabilising solution): the Hessian's secant from the feasible
+    // side lands in the bracket's lower half (root 4 - 1 / 0.6). Once such an extrapolation
+    // has landed where nothing is measured, the search keeps it in the upper half.
+    GammaTrial lo = hessian_trial(2.0, -1.0);
+    lo.failed = GammaFailure::kMdare;
+    lo.margins = {{NAN, NAN, NAN, NAN}};
+    const GammaTrial h5 = hessian_trial(5.0, 1.6), h4 = hessian_trial(4.0, 1.0);
+    const mt::GammaProposal bold = mt::propose_gamma({lo, h5, h4}, lo, h4, tol, false);
+    CHECK(bold.extrapolated && std::abs(bold.gamma - (4.0 - 1.0 / 0.6)) <= 1e-14);
+    const mt::GammaProposal safe = mt::propose_gamma({lo, h5, h4}, lo, h4, tol, false, true);
+    CHECK(safe.extrapolated && safe.gamma == 3.0);
+  }
+  {
+    // A radius margin is interpolated by the secant through the two trials nearest the root
+    // (its largest eigenvalue changes branch far from it), the Hessian's by a quadratic
+    // through three. MDARE margins m enter as m |m|: lo -0.1, then 0.2 at 3, sqrt(0.1) at 6.
+    GammaTrial lo = hessian_trial(2.0, 1.0), t3 = hessian_trial(3.0, 1.0), t6 = hessian_trial(6.0, 1.0);
+    lo.feasible = false;
+    lo.failed = GammaFailure::kMdare;
+    lo.margins[0] = -0.1;
+    t3.margins[0] = 0.2;
+    t6.margins[0] = std::sqrt(0.1);
+    const mt::GammaProposal p = mt::propose_gamma({lo, t3, t6}, lo, t3, tol, false);
+    CHECK(p.binding == GammaFailure::kMdare && std::abs(p.gamma - 2.2) <= 1e-14);
+    // The same numbers as Hessian margins -0.01, 0.04, 0.1: the quadratic's root, 23 / 11.
+    const GammaTrial hl = hessian_trial(2.0, -0.01), h3 = hessian_trial(3.0, 0.04),
+                     h6 = hessian_trial(6.0, 0.1);
+    const mt::GammaProposal q = mt::propose_gamma({hl, h3, h6}, hl, h3, tol, false);
+    CHECK(q.binding == GammaFailure::kHessian && std::abs(q.gamma - 23.0 / 11.0) <= 1e-12);
+  }
+
   // The contract on a real plant.
   const mt::Plant pl = mt_test::double_integrator();
   const mt::Weights w = mt_test::double_integrator_weights();
