@@ -17,6 +17,15 @@ namespace {
 // than gamma_tol hi (0.45 < 1/2 leaves room for hi > lo).
 constexpr double kInside = 0.45;
 
+// After an extrapolation from the feasible side has landed where nothing is measured (no
+// stabilising solution, or P not >= 0), later ones go this fraction of the way from hi to
+// their estimate: such a trial costs up to the doubling cap and moves only the bracket's
+// lower end, while one just above the root improves the next estimate. Measured on 15 hard
+// cases (the quadrotor at 6 weights, double integrators at 3 rates and 3 weights): 0.5,
+// 0.75, 0.9, 0.95 -> 279, 209, 195, 211 trials (undamped: 225; 160 random designs: 1213
+// at 0.9).
+constexpr double kCautiousStep = 0.9;
+
 // Trials stop their MDARE's doubling early from this many doublings on (DareOptions::
 // stall_doublings): the converging trials measured settled by the ninth.
 constexpr int kStallDoublings = 12;
@@ -76,7 +85,7 @@ double interpolated_root(const std::vector<GammaTrial>& log, GammaFailure c) {
 }  // namespace
 
 GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial& lo,
-                            const GammaTrial& hi, double gamma_tol, bool bisect, bool upper_half) {
+                            const GammaTrial& hi, double gamma_tol, bool bisect, bool cautious) {
   GammaProposal p;
   const double a = lo.gamma, b = hi.gamma;
   // An estimate at an end (the root just inside it) is kept, and moved inside below.
@@ -102,7 +111,7 @@ GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial
       }
     }
     p.extrapolated = in_bracket(x);
-    if (p.extrapolated && upper_half) x = std::max(x, 0.5 * (a + b));
+    if (p.extrapolated && cautious) x = b - kCautiousStep * (b - x);
   }
   p.interpolated = in_bracket(x);
   if (!p.interpolated) x = 0.5 * (a + b);
@@ -117,11 +126,8 @@ namespace {
 // proposals of propose_gamma; trial(g) runs and logs one trial, true when feasible. The
 // safeguard: an interpolating step is trusted while either the bracket halves every two steps
 // or the binding margin halves every step (superlinear convergence from one side, which the
-// next proposal's inside-the-bracket rule then closes). Once an extrapolation from the
-// feasible side has landed where nothing is measured (no stabilising solution, or P not
-// >= 0), the later ones stay in the bracket's upper half: such a trial costs up to the
-// doubling cap and moves the bracket's lower end only (the double integrator: 26 -> 19
-// trials).
+// next proposal's inside-the-bracket rule then closes); after an extrapolation that landed
+// where nothing is measured, later ones are damped (kCautiousStep).
 template <class Trial>
 void shrink_bracket(const std::vector<GammaTrial>& log, long& lo, long& hi, double gamma_tol,
                     Trial&& trial) {

@@ -51,10 +51,11 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   DareResult sol;
   try {
     sol = solve_dare_sda(phi, M, Q, dopt);
+  } catch (const DoublingStalled& e) {
+    t.stopped_early = true;  // a heuristic's verdict: the search re-checks it when it matters
+    return fail(GammaFailure::kMdare, NAN, e.what());
   } catch (const Error& e) {
     if (e.code() == ErrorCode::kCancelled) throw;
-    // Either cap can have stopped it; a re-check without the early stop tells them apart.
-    t.stopped_early = e.code() == ErrorCode::kNoConvergence && dopt.stall_doublings > 0;
     return fail(GammaFailure::kMdare, NAN, e.what());
   }
   const Mat& P = sol.X;

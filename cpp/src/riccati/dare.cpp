@@ -182,7 +182,7 @@ void run_doubling(const Mat& A, const Mat& G, const Mat& H, const DareOptions& o
     if (converged) break;
     high = an >= 0.5 * a0 ? high + 1 : 0;
     if (opt.stall_doublings > 0 && k + 1 >= opt.stall_doublings && high >= kStallWindow)
-      throw Error(ErrorCode::kNoConvergence,
+      throw DoublingStalled(ErrorCode::kNoConvergence,
                   "Riccati doubling stopped early after " + std::to_string(k + 1) +
                       " doublings: ||A_k|| = " + fmt(an) + " has stayed at or above ||A_0|| / 2 = " +
                       fmt(0.5 * a0) + " for " + std::to_string(high) +

@@ -86,8 +86,8 @@ MT_TEST_MAIN {
 
   {
     // lo without a margin (no stabilising solution): the Hessian's secant from the feasible
-    // side lands in the bracket's lower half (root 4 - 1 / 0.6). Once such an extrapolation
-    // has landed where nothing is measured, the search keeps it in the upper half.
+    // side (root 4 - 1 / 0.6). Once such an extrapolation has landed where nothing is
+    // measured, the search goes 0.9 of the way from hi: 4 - 0.9 / 0.6.
     GammaTrial lo = hessian_trial(2.0, -1.0);
     lo.failed = GammaFailure::kMdare;
     lo.margins = {{NAN, NAN, NAN, NAN}};
@@ -95,7 +95,7 @@ MT_TEST_MAIN {
     const mt::GammaProposal bold = mt::propose_gamma({lo, h5, h4}, lo, h4, tol, false);
     CHECK(bold.extrapolated && std::abs(bold.gamma - (4.0 - 1.0 / 0.6)) <= 1e-14);
     const mt::GammaProposal safe = mt::propose_gamma({lo, h5, h4}, lo, h4, tol, false, true);
-    CHECK(safe.extrapolated && safe.gamma == 3.0);
+    CHECK(safe.extrapolated && std::abs(safe.gamma - (4.0 - 0.9 / 0.6)) <= 1e-14);
   }
   {
     // A radius margin is interpolated by the secant through the two trials nearest the root

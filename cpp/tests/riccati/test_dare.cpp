@@ -107,19 +107,25 @@ MT_TEST_MAIN {
   {
     Mat A(2, 2);
     A << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
-    auto message = [&](int stall, const Mat& Am) {
+    // (The early stop is thrown as DoublingStalled, the cap as a plain Error: the gamma
+    // search re-checks only the former. A cap below the threshold is the cap.)
+    auto message = [&](int stall, const Mat& Am, int cap = 200) {
       mt::DareOptions opt;
       opt.stall_doublings = stall;
+      opt.max_iter = cap;
       try {
         mt::solve_dare_sda(Am, Mat::Zero(2, 2), Mat::Identity(2, 2), opt);
+      } catch (const mt::DoublingStalled& e) {
+        return std::string("stalled ") + mt::code_name(e.code()) + ": " + e.what();
       } catch (const mt::Error& e) {
         return std::string(mt::code_name(e.code())) + ": " + e.what();
       }
       return std::string("solved");
     };
-    const std::string stopped = message(12, A), capped = message(0, A);
-    CHECK(stopped.find("no_convergence: Riccati doubling stopped early after 12 doublings") == 0);
+    const std::string stopped = message(12, A), capped = message(0, A), short_cap = message(12, A, 8);
+    CHECK(stopped.find("stalled no_convergence: Riccati doubling stopped early after 12 doublings") == 0);
     CHECK(capped != "solved" && capped.find("stopped early") == std::string::npos);
+    CHECK(short_cap.find("no_convergence: Riccati doubling did not converge in 8") == 0);
     CHECK(message(1, 0.5 * A) == "solved");
     CHECK(message(-1, A).find("invalid_option: stall_doublings must be in [0, 200], got -1") == 0);
     CHECK(message(201, A).find("invalid_option") == 0);

@@ -14,7 +14,7 @@
 //      side's margins of the Hessian (ERRATA N3), of the MDARE's stability (its 1 - rho
 //      squared: a closed-loop pair meets the circle like a square root) and of phi2's,
 //      whichever root in the bracket is largest (fails first going down); once such an
-//      extrapolation has landed where nothing is measured, later ones stay in the upper half;
+//      extrapolation has landed where nothing is measured, later ones go 0.9 of the way;
 //   3. else, or when the margin does not behave (the bracket did not halve in two steps and
 //      the margin did not halve in the last one), bisection.
 // A proposal is kept 0.45 gamma_tol lo inside the bracket, so that a converged estimate
@@ -63,10 +63,10 @@ struct GammaProposal {
 };
 
 /// The next gamma to try in the bracket (lo infeasible, hi feasible, hi - lo > gamma_tol hi)
-/// given the trials so far (see above); `bisect` forces the midpoint; `upper_half` keeps a
-/// step-2 estimate at or above it. Exposed for the tests.
+/// given the trials so far (see above); `bisect` forces the midpoint; `cautious` damps a
+/// step-2 estimate to 0.9 of the way from hi. Exposed for the tests.
 GammaProposal propose_gamma(const std::vector<GammaTrial>& log, const GammaTrial& lo,
                             const GammaTrial& hi, double gamma_tol, bool bisect,
-                            bool upper_half = false);
+                            bool cautious = false);
 
 }  // namespace mt

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "minimax_track/linalg/blas.hpp"
+#include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/linalg.hpp"
 
 namespace mt {
@@ -49,6 +50,14 @@ struct DareOptions {
 
 /// Doublings over which ||A_k|| must stay up for DareOptions::stall_doublings to stop.
 constexpr int kStallWindow = 5;
+
+/// What solve_dare_sda throws when DareOptions::stall_doublings stopped the doubling: a
+/// kNoConvergence Error, told apart from the cap (a solve that reached the cap would reach
+/// it again without the early stop, so re-checking it is pointless).
+class DoublingStalled : public Error {
+ public:
+  using Error::Error;
+};
 
 /// Largest accepted DareOptions::max_iter (2^200 Riccati steps is beyond any use).
 constexpr int kMaxDoublings = 200;
@@ -103,7 +112,8 @@ class SdaIteration {
 /// Solves X = A'X(I + G X)^-1 A + H by doubling and verifies the result (residual; with
 /// require_stabilizing, closed-loop stability with a rounding margin).
 /// Preconditions: A n x n with n >= 1; G, H symmetric n x n; all finite (checked).
-/// Throws kNoConvergence at the cap, kBreakdown on a singular I + G H, kNotVerified
+/// Throws kNoConvergence at the cap (DoublingStalled when stall_doublings stopped it),
+/// kBreakdown on a singular I + G H, kNotVerified
 /// when the residual or the stability check fails.
 DareResult solve_dare_sda(const Mat& A, const Mat& G, const Mat& H, const DareOptions& opt = {});
 
