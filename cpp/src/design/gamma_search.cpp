@@ -240,8 +240,8 @@ GammaSearchResult search_gamma(const Mat& phi, const Mat& B, const Mat& Bd, cons
   // Down by factors of 4 from the lowest feasible trial hi until one fails (lo), or gamma_min
   // is feasible (false); but no lower than the LQ bound (every gamma below it is infeasible):
   // a step that would pass it tries the bound itself, once. There the Hessian usually fails
-  // by a margin that the interpolation then uses (the random plants' smallest gammas lie
-  // within 0.001-2 % above it; 160 designs: 1310 -> 1184 trials).
+  // by a margin that the interpolation then uses (bench_design's random plants' smallest
+  // gammas lie 0.0004-1.3 % above it; 160 designs: 1310 -> 1184 trials).
   auto bracket_below = [&] {
     double g = res.log[hi].gamma;
     bool bound_tried = false;
