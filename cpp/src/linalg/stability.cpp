@@ -28,8 +28,9 @@ constexpr int kSmithDoublings = 20;
 // W = sum_k S'^k S^k, the solution of S'WS - W = -I for a stable S, by Smith's doubling
 // (W += P'WP, P = P^2, so W_j sums the first 2^j terms): products only, through gemm. Stops
 // when ||P||^2 <= eps (the rest of the series, P'WP, is below rounding); false when it does
-// not get there.
-bool smith_lyapunov(const Mat& S, Mat& W) {
+// not get there. On success `radius` is ||P||_F^(2^-j) for P = S^(2^j), which bounds
+// rho(S) from above (rho(P) = rho(S)^(2^j)), as computed.
+bool smith_lyapunov(const Mat& S, Mat& W, double& radius) {
   const long n = S.rows();
   Mat P = S, PW, P2;
   W = Mat::Identity(n, n);
@@ -40,7 +41,10 @@ bool smith_lyapunov(const Mat& S, Mat& W) {
     P.swap(P2);
     const double p = P.norm();
     if (!std::isfinite(p) || !W.allFinite()) return false;
-    if (p * p <= std::numeric_limits<double>::epsilon()) return true;
+    if (p * p <= std::numeric_limits<double>::epsilon()) {
+      radius = std::pow(p, std::ldexp(1.0, -(j + 1)));
+      return true;
+    }
   }
   return false;
 }
@@ -83,16 +87,25 @@ StabilityCheck from_eigenvalues(const Eigen::VectorXcd& ev) {
 
 StabilityCheck check_stable(const Mat& S) {
   if (S.rows() == 0) return StabilityCheck();
-  // The eigenvalues from the Schur form without its vectors, W from Smith's doubling (about
-  // a third of the Schur vectors and the Stein solve at n = 14); the Stein solver when that
-  // W does not certify. Either W is checked the same way, so the verdict is as rigorous.
+  // W from Smith's doubling first: when it certifies, its powers bound the radius too, and
+  // no eigenvalue problem is solved (the Schur form was half of this check at n = 14).
+  // Otherwise the eigenvalues from the Schur form without its vectors (the verdict when
+  // one has |lambda| >= 1), then the Stein solver's W. Either W is checked the same way, so
+  // the verdict is as rigorous.
+  StabilityCheck c;
+  c.stable = false;
+  Mat W;
+  double powers = INFINITY;
+  if (smith_lyapunov(S, W, powers) && lyapunov_certificate(S, W, c)) {
+    c.radius = std::min(powers, c.bound);
+    c.worst = NAN;  // not computed
+    return c;
+  }
   Mat T;
   if (!real_schur(S, T))
     throw Error(ErrorCode::kBreakdown, "stability check: the Schur form of the closed loop failed");
-  StabilityCheck c = from_eigenvalues(schur_eigenvalues(T));
+  c = from_eigenvalues(schur_eigenvalues(T));
   if (!(c.radius < 1.0)) return c;
-  Mat W;
-  if (smith_lyapunov(S, W) && lyapunov_certificate(S, W, c)) return c;
   return check_stable(S, SteinSolver(S, /*allow_singular=*/true));
 }
 

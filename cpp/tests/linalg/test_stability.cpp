@@ -2,6 +2,7 @@
 // and on a caller's factorisation (the DARE solver shares one Schur form between its Newton
 // step and this check).
 #include <cmath>
+#include <string>
 
 #include "check.hpp"
 #include "minimax_track/linalg/stability.hpp"
@@ -15,14 +16,27 @@ MT_TEST_MAIN {
   const mt::StabilityCheck alone = mt::check_stable(S);
   const mt::StabilityCheck shared = mt::check_stable(S, mt::SteinSolver(S, true));
   CHECK(alone.stable && shared.stable);
-  // The same QR iteration (with or without the Schur vectors): the same radius, bit for bit.
   // Alone, W comes from Smith's doubling, shared from the Stein solver: both solve
   // S'WS - W = -I to rounding, so the bounds differ by about eps ||W|| (1e-12 is far above).
-  CHECK(alone.radius == shared.radius && std::abs(alone.bound - shared.bound) <= 1e-12);
+  // Alone, no eigenvalue is computed: the radius is the powers' bound ||S^(2^j)||^(2^-j),
+  // at least rho (shared: the computed eigenvalues; 1e-12 covers the powers' rounding) and
+  // within a few % of it here (S^(2^j) ~ C rho^(2^j) with 2^j ~ 2^9, C^(2^-9) ~ 1.01).
+  CHECK(std::abs(alone.bound - shared.bound) <= 1e-12);
+  CHECK(alone.radius >= shared.radius * (1.0 - 1e-12) && alone.radius <= 1.03 * shared.radius);
   CHECK(alone.radius < 1.0 && alone.bound >= alone.radius && alone.bound < 1.0);
+  CHECK(std::isnan(alone.worst.real()) && !std::isnan(shared.worst.real()));
+  // Unstable: Smith's powers grow, and the eigenvalues decide (and name the worst one).
+  {
+    Mat X = S;
+    X(2, 2) = 1.2;
+    const mt::StabilityCheck x = mt::check_stable(X);
+    CHECK(!x.stable && x.radius >= 1.0 && std::abs(std::abs(x.worst) - x.radius) <= 1e-15);
+    CHECK(x.describe().find(">= 1 (eigenvalue") != std::string::npos);
+  }
 
   // A radius of 1 - 1e-7 needs more terms than Smith's 2^20: certified by the Stein solver,
-  // as on the shared factorisation (bit for bit, the same call).
+  // as on the shared factorisation (bit for bit, the same call, and the same QR iteration
+  // with or without the Schur vectors: the same radius).
   {
     const double r = 1.0 - 1e-7;
     Mat R(2, 2);

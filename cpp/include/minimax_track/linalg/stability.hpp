@@ -17,19 +17,21 @@ namespace mt {
 class SteinSolver;  // riccati/stein.hpp
 
 struct StabilityCheck {
-  double radius = 0.0;  ///< max |lambda_i| (computed eigenvalues)
+  /// max |lambda_i| of the computed eigenvalues; from check_stable(S) when Smith's doubling
+  /// certified it, instead min(bound, ||S^(2^j)||_F^(2^-j)) >= rho(S) (no eigenvalues)
+  double radius = 0.0;
   double bound = 0.0;   ///< certified upper bound on the spectral radius (>= 1: none)
   bool stable = true;   ///< the Lyapunov certificate holds
-  std::complex<double> worst = 0.0;  ///< the eigenvalue of largest modulus
+  std::complex<double> worst = 0.0;  ///< the eigenvalue of largest modulus (NaN: not computed)
   /// Readable reason, e.g. "spectral radius 1 >= 1 (eigenvalue 1)".
   std::string describe() const;
 };
 
-/// Certifies S stable (see above). Preconditions: S square and finite. Costs a real
-/// Schur form without its vectors (the eigenvalues) and W by Smith's doubling, O(n^3) per
-/// doubling, at most 20; when that W does not certify (a radius within ~1e-5 of 1, or
-/// powers that overflow first), the Stein solver's (a Schur form and a Stein solve).
-/// Throws kBreakdown when the Schur form fails.
+/// Certifies S stable (see above). Preconditions: S square and finite. Costs W by Smith's
+/// doubling, O(n^3) per doubling, at most 20; when that W does not certify (a radius
+/// within ~1e-5 of 1, powers that overflow, an unstable S), a real Schur form without its
+/// vectors (the eigenvalues) and, when they are inside the circle, the Stein solver's W (a
+/// Schur form and a Stein solve). Throws kBreakdown when a needed Schur form fails.
 StabilityCheck check_stable(const Mat& S);
 
 /// The same on an existing factorisation: stein = SteinSolver(S, allow_singular = true),
