@@ -20,7 +20,11 @@ Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D, doubl
     case FeedbackMethod::kLqr: {
       Mat Q1 = opt.Q1.size() ? opt.Q1 : Mat::Identity(n, n);
       Mat R1 = opt.R1.size() ? opt.R1 : Mat::Identity(m, m);
-      LqrResult lq = dlqr(pl.A, pl.B, Q1, R1, Mat(), opt.dare);
+      // The equation's condition number is not reported for step 1 (only K1 is used); the
+      // solver still estimates it where the closed loop is near the circle (dare.hpp).
+      DareOptions dopt = opt.dare;
+      dopt.estimate_condition = false;
+      LqrResult lq = dlqr(pl.A, pl.B, Q1, R1, Mat(), dopt);
       D.add(CheckName::kK1DareResidual, lq.dare.residual, opt.dare.residual_tol, true,
             "relative residual of the step-1 LQR Riccati equation");
       // dlqr's eigenvalues are of A - B K, formed as phi is below (each unit's inlined
