@@ -15,12 +15,17 @@ namespace mt {
 
 namespace {
 
-// (re, im) = a b for complex a = (ar, ai), b = (br, bi): (ar br - ai bi, ar bi + ai br), the
-// rounding of std::complex's product for finite operands (no FMA in the baseline build)
-// without its NaN test (C99 Annex G), which keeps loops of it scalar.
-inline void complex_product(double ar, double ai, double br, double bi, double& re, double& im) {
-  re = ar * br - ai * bi;
-  im = ar * bi + ai * br;
+// 1 / (re + j im) as (vr, vi): conj(d) / |d|^2 where |d|^2 neither overflows nor
+// underflows; the general division otherwise (|T_ii| ~ 1e200 in the fuzz). At 0 (a pole)
+// the result is not finite.
+inline void reciprocal(double re, double im, double& vr, double& vi) {
+  const double d2 = re * re + im * im;
+  if (d2 > 1e-290 && d2 < 1e290) {
+    vr = re / d2, vi = -im / d2;
+  } else {
+    const std::complex<double> v = 1.0 / std::complex<double>(re, im);
+    vr = v.real(), vi = v.imag();
+  }
 }
 
 // True when t I - W is positive definite (W Hermitian): then lambda_max(W) < t, to rounding.
@@ -46,84 +51,100 @@ bool below(const CMat& W, double t) {
 }  // namespace
 
 FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D)
-    : D_(D.cast<std::complex<double>>()) {
+    : D_(D) {
   if (A.rows() == 0) {
-    Tr_.resize(0, 0);
-    Ti_.resize(0, 0);
-    Btr_.resize(0, B.cols());
-    Bti_.resize(0, B.cols());
-    Ctr_.resize(C.rows(), 0);
-    Cti_.resize(C.rows(), 0);
+    T_.resize(0, 0);
+    Bt_.resize(0, B.cols());
+    Ct_.resize(C.rows(), 0);
     return;
   }
-  CMat T, U;
-  if (!complex_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
-    throw Error(ErrorCode::kBreakdown, "frequency response: the complex Schur form of A did not converge");
-  Tr_ = T.real();
-  Ti_ = T.imag();
-  const CMat Bt = U.adjoint() * B.cast<std::complex<double>>();
-  Btr_ = Bt.real();
-  Bti_ = Bt.imag();
-  const CMat Ct = C.cast<std::complex<double>>() * U;
-  Ctr_ = Ct.real();
-  Cti_ = Ct.imag();
-  poles_ = T.diagonal();
+  Mat T, U;
+  if (!real_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
+    throw Error(ErrorCode::kBreakdown, "frequency response: the real Schur form of A did not converge");
+  T_ = T;
+  Bt_ = U.transpose() * B;
+  Ct_ = C * U;
+  poles_ = schur_eigenvalues(T);
 }
 
 CMat FrequencyResponse::at(double w) const {
-  const long n = Tr_.rows(), m = Btr_.cols(), p = Ctr_.rows();
-  CMat G = D_;
+  const long n = T_.rows(), m = Bt_.cols(), p = Ct_.rows();
+  CMat G = D_.cast<std::complex<double>>();
   if (n == 0 || m == 0 || p == 0) return G;  // G = D (no empty products)
   const double zr = std::cos(w), zi = std::sin(w);  // e^{jw}, as std::polar(1, w)
-  // (zI - T) X = Bt from the last row: X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii). No
-  // n x n matrix is formed: O(n^2 m) per frequency. X's real parts, then its imaginary
-  // parts, row by row. At a pole 1 / 0 makes the response non-finite.
+  // (zI - T) X = Bt from the last row, T real quasi-triangular: a 1 x 1 block gives
+  // X_i = (Bt_i + T_i,i+1: X_i+1:) / (z - T_ii), a 2 x 2 block a 2 x 2 complex solve. Real
+  // T, Bt and Ct halve the work of complex ones. No n x n matrix is formed: O(n^2 m) per
+  // frequency. X's real parts, then its imaginary parts, row by row.
   Vec work(2 * n * m + 2 * p);
   double* xr = work.data();
   double* xi = xr + n * m;
-  for (long i = n - 1; i >= 0; --i) {
+  // Row i of X: Bt_i + T_i,j: X_j: for the rows j from `from` down (those already solved).
+  auto accumulate = [&](long i, long from) {
     double* ar = xr + i * m;
     double* ai = xi + i * m;
-    const double* tr = &Tr_(i, 0);
-    const double* ti = &Ti_(i, 0);
-    for (long c = 0; c < m; ++c) ar[c] = Btr_(i, c), ai[c] = Bti_(i, c);
-    for (long k = i + 1; k < n; ++k) {
-      const double a = tr[k], b = ti[k];
+    const double* t = &T_(i, 0);
+    for (long c = 0; c < m; ++c) ar[c] = Bt_(i, c), ai[c] = 0.0;
+    for (long k = from; k < n; ++k) {
+      const double a = t[k];
       const double* kr = xr + k * m;
       const double* ki = xi + k * m;
       for (long c = 0; c < m; ++c) {
-        double re, im;
-        complex_product(a, b, kr[c], ki[c], re, im);
-        ar[c] += re;
-        ai[c] += im;
+        ar[c] += a * kr[c];
+        ai[c] += a * ki[c];
       }
     }
-    // 1 / d as conj(d) / |d|^2 where |d|^2 neither overflows nor underflows; the general
-    // division otherwise (|T_ii| ~ 1e200 in the fuzz).
-    const double dr = zr - tr[i], di = zi - ti[i], d2 = dr * dr + di * di;
-    double vr, vi;
-    if (d2 > 1e-290 && d2 < 1e290) {
-      vr = dr / d2, vi = -di / d2;
+  };
+  for (long i = n - 1; i >= 0;) {
+    if (i > 0 && T_(i, i - 1) != 0.0) {
+      // Rows i-1, i: [z - a, -b; -c, z - d] [x1; x2] = [r1; r2], scaled by the block's
+      // largest entry s first, so that the determinant neither overflows nor underflows.
+      const long h = i - 1;
+      accumulate(h, i + 1);
+      accumulate(i, i + 1);
+      const double a = T_(h, h), b = T_(h, i), c = T_(i, h), d = T_(i, i);
+      const double s = std::max({std::hypot(zr - a, zi), std::hypot(zr - d, zi), std::abs(b), std::abs(c)});
+      const std::complex<double> za((zr - a) / s, zi / s), zd((zr - d) / s, zi / s);
+      const double bs = b / s, cs = c / s;
+      const std::complex<double> det = za * zd - bs * cs;
+      double vr, vi;
+      reciprocal(det.real() * s, det.imag() * s, vr, vi);  // 1 / (s det)
+      const std::complex<double> inv(vr, vi);
+      double* r1r = xr + h * m;
+      double* r1i = xi + h * m;
+      double* r2r = xr + i * m;
+      double* r2i = xi + i * m;
+      for (long col = 0; col < m; ++col) {
+        const std::complex<double> r1(r1r[col], r1i[col]), r2(r2r[col], r2i[col]);
+        const std::complex<double> x1 = (zd * r1 + bs * r2) * inv, x2 = (cs * r1 + za * r2) * inv;
+        r1r[col] = x1.real(), r1i[col] = x1.imag();
+        r2r[col] = x2.real(), r2i[col] = x2.imag();
+      }
+      i -= 2;
     } else {
-      const std::complex<double> v = 1.0 / std::complex<double>(dr, di);
-      vr = v.real(), vi = v.imag();
+      accumulate(i, i + 1);
+      double vr, vi;
+      reciprocal(zr - T_(i, i), zi, vr, vi);
+      double* ar = xr + i * m;
+      double* ai = xi + i * m;
+      for (long col = 0; col < m; ++col) {
+        const double re = ar[col] * vr - ai[col] * vi, im = ar[col] * vi + ai[col] * vr;
+        ar[col] = re, ai[col] = im;
+      }
+      i -= 1;
     }
-    for (long c = 0; c < m; ++c) complex_product(ar[c], ai[c], vr, vi, ar[c], ai[c]);
   }
   // G = D + Ct X, a column at a time: column k of Ct times X(k, c), down G's column.
   double* gr = xi + n * m;
   double* gi = gr + p;
   for (long c = 0; c < m; ++c) {
-    for (long i = 0; i < p; ++i) gr[i] = D_(i, c).real(), gi[i] = D_(i, c).imag();
+    for (long i = 0; i < p; ++i) gr[i] = D_(i, c), gi[i] = 0.0;
     for (long k = 0; k < n; ++k) {
       const double a = xr[k * m + c], b = xi[k * m + c];
-      const double* cr = &Ctr_(0, k);
-      const double* ci = &Cti_(0, k);
+      const double* ct = &Ct_(0, k);
       for (long i = 0; i < p; ++i) {
-        double re, im;
-        complex_product(cr[i], ci[i], a, b, re, im);
-        gr[i] += re;
-        gi[i] += im;
+        gr[i] += ct[i] * a;
+        gi[i] += ct[i] * b;
       }
     }
     for (long i = 0; i < p; ++i) G(i, c) = {gr[i], gi[i]};

@@ -1,7 +1,7 @@
 // The frequency response G(e^{jw}) = C (e^{jw} I - A)^-1 B + D of a discrete-time system,
-// evaluated cheaply at many frequencies: A is reduced once to complex Schur form
-// A = U T U^H, so that each frequency costs one triangular solve (O(n^2 m)) instead of an
-// LU factorisation (O(n^3)).
+// evaluated cheaply at many frequencies: A is reduced once to real Schur form A = U T U'
+// (T quasi-triangular), so that each frequency costs one back substitution (O(n^2 m), with
+// a 2 x 2 complex solve per complex pair) instead of an LU factorisation (O(n^3)).
 #pragma once
 
 #include <Eigen/Dense>
@@ -27,21 +27,20 @@ class FrequencyResponse {
   /// eigenproblem is skipped when |G|_F or a Cholesky factor of level^2 I - G^H G shows it.
   double sigma_max_above(double w, double level) const;
 
-  /// The eigenvalues of A (the diagonal of its Schur form).
+  /// The eigenvalues of A (from its Schur form).
   CVec poles() const { return poles_; }
 
  private:
   // sigma_max; when level >= 0 and it is not above level, possibly a bound <= level instead.
   double largest_singular_value(double w, double level, CVec* u, CVec* y) const;
 
-  // T = U^H A U (upper triangular), Bt = U^H B, Ct = C U, each as its real and imaginary
-  // parts: the loops then do real arithmetic, which vectorises, where std::complex products
-  // test every result for NaN (C99 Annex G) and do not. Row-major T and Bt: the back
-  // substitution of (zI - T) X = Bt reads row i of T and the rows below i of X contiguously;
-  // column-major Ct: G = D + Ct X adds Ct's column k times row k of X.
-  RowMat Tr_, Ti_, Btr_, Bti_;
-  Mat Ctr_, Cti_;
-  CMat D_;
+  // T = U' A U (quasi-triangular), Bt = U' B, Ct = C U: real, so that the loops do real
+  // arithmetic on real-times-complex products (half the work of complex Schur factors).
+  // Row-major T and Bt: the back substitution of (zI - T) X = Bt reads row i of T and the
+  // rows below i of X contiguously; column-major Ct: G = D + Ct X adds Ct's column k times
+  // row k of X.
+  RowMat T_, Bt_;
+  Mat Ct_, D_;
   CVec poles_;
 };
 
