@@ -50,17 +50,30 @@ bool below(const CMat& W, double t) {
 
 }  // namespace
 
-FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D)
-    : D_(D) {
-  if (A.rows() == 0) {
+FrequencyResponse::FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D) {
+  Mat T, U;
+  if (A.rows() > 0 && !real_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded
+    throw Error(ErrorCode::kBreakdown, "frequency response: the real Schur form of A did not converge");
+  set_factors(T, U, B, C, D);
+}
+
+FrequencyResponse FrequencyResponse::from_schur(const Mat& T, const Mat& U, const Mat& B,
+                                                const Mat& C, const Mat& D) {
+  FrequencyResponse G;
+  G.set_factors(T, U, B, C, D);
+  return G;
+}
+
+void FrequencyResponse::set_factors(const Mat& T, const Mat& U, const Mat& B, const Mat& C,
+                                    const Mat& D) {
+  D_ = D;
+  if (T.rows() == 0) {
     T_.resize(0, 0);
     Bt_.resize(0, B.cols());
     Ct_.resize(C.rows(), 0);
+    poles_.resize(0);
     return;
   }
-  Mat T, U;
-  if (!real_schur(A, T, U))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
-    throw Error(ErrorCode::kBreakdown, "frequency response: the real Schur form of A did not converge");
   T_ = T;
   Bt_ = U.transpose() * B;
   Ct_ = C * U;

@@ -141,14 +141,22 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // Unit-circle and unstable modes are allowed only where the transfer function does not
   // see them: then the norm is that of the stable part (the split by invariant subspaces,
   // not reachability staircases, whose rank decisions fail on badly scaled loops).
+  // A0's real Schur form: its eigenvalues decide whether to split, and the response reuses
+  // it when nothing is split off (one QR iteration instead of two).
+  Mat T0, U0;
+  if (n > 0 && !real_schur(A0, T0, U0))
+    throw Error(ErrorCode::kNoConvergence, "hinf_norm: the real Schur form of A did not converge");
+  const double radius0 = n > 0 ? schur_eigenvalues(T0).cwiseAbs().maxCoeff() : 0.0;
   Mat A = A0, B = B0, C = C0;
-  if (n > 0 && spectral_radius(A0) >= 1.0 - opt.tol.circle) {
+  auto response = [&] {
+    if (!(radius0 >= 1.0 - opt.tol.circle)) return FrequencyResponse::from_schur(T0, U0, B, C, D);
     CircleSplit split = split_at_circle(A0, B0, C0, opt.tol.circle, opt.rank_tol);
     check_outer_part(split, opt);
     out.removed_modes = int(split.To.rows());
     A = std::move(split.Ts), B = std::move(split.Bs), C = std::move(split.Cs);
-  }
-  const FrequencyResponse G(A, B, C, D);
+    return FrequencyResponse(A, B, C, D);
+  };
+  const FrequencyResponse G = response();
   const CVec poles = G.poles();
 
   double lb = 0.0, w_peak = 0.0;

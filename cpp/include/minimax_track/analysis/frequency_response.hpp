@@ -14,6 +14,9 @@ class FrequencyResponse {
  public:
   /// Preconditions: A n x n, B n x m, C p x n, D p x m, all finite (checked by callers).
   FrequencyResponse(const Mat& A, const Mat& B, const Mat& C, const Mat& D);
+  /// The same from a real Schur form A = U T U' that the caller already has (real_schur's).
+  static FrequencyResponse from_schur(const Mat& T, const Mat& U, const Mat& B, const Mat& C,
+                                      const Mat& D);
 
   /// G(e^{jw}), p x m; w in rad/sample. Undefined (Inf) where e^{jw} is an eigenvalue of A.
   CMat at(double w) const;
@@ -31,6 +34,8 @@ class FrequencyResponse {
   CVec poles() const { return poles_; }
 
  private:
+  FrequencyResponse() = default;
+  void set_factors(const Mat& T, const Mat& U, const Mat& B, const Mat& C, const Mat& D);
   // sigma_max; when level >= 0 and it is not above level, possibly a bound <= level instead.
   double largest_singular_value(double w, double level, CVec* u, CVec* y) const;
 
