@@ -237,6 +237,21 @@ void LuFactor::compute(const Mat& W) {
   lapack_ = blas_backend_for(W.rows());
   const int n = int(W.rows());
   source_row_.resize(n);
+  // Below the BLAS's size: the small kernels' LU (dgetrf's format and pivoting, half the
+  // instructions of Eigen's at n = 14), with or without a loaded BLAS (the same bits either
+  // way). W is kept for the condition estimate, which is rare (pivot_ratio screens first).
+  own_ = false;
+  if (!lapack_ && n > 0) {
+    lu_ = W;
+    pivots_.resize(n);
+    if (small_lu_factor(n, lu_.data(), n, pivots_.data())) {
+      own_ = true;
+      w_ = W;
+      for (int i = 0; i < n; ++i) source_row_(i) = i;
+      for (int i = 0; i < n; ++i) std::swap(source_row_(i), source_row_(pivots_(i) - 1));
+      return;
+    }
+  }
   if (!lapack_) {
     eigen_lu_.compute(W);
     const auto& to = eigen_lu_.permutationP().indices();  // P B has row i of B at row to(i)
@@ -254,7 +269,7 @@ void LuFactor::compute(const Mat& W) {
 }
 
 double LuFactor::pivot_ratio() const {
-  const auto piv = (lapack_ ? lu_ : eigen_lu_.matrixLU()).diagonal().cwiseAbs();
+  const auto piv = (lapack_ || own_ ? lu_ : eigen_lu_.matrixLU()).diagonal().cwiseAbs();
   if (piv.size() == 0) return 1.0;
   const double pmin = piv.minCoeff();
   return pmin > 0.0 ? piv.maxCoeff() / pmin : std::numeric_limits<double>::infinity();
@@ -262,7 +277,9 @@ double LuFactor::pivot_ratio() const {
 
 double LuFactor::condition_estimate() const {
   double rc = 0.0;
-  if (!lapack_) {
+  if (own_) {
+    rc = Eigen::PartialPivLU<Mat>(w_).rcond();
+  } else if (!lapack_) {
     rc = eigen_lu_.rcond();
   } else {
     const int n = int(lu_.rows());
@@ -277,7 +294,9 @@ double LuFactor::condition_estimate() const {
 void LuFactor::solve(const Mat& B, Mat& X) const {
   // Either factorisation (LAPACK and Eigen store L and U alike) goes to the small kernels'
   // solve when they take its size: they beat dgetrs and Eigen's triangular solves there.
-  const Mat& factors = lapack_ ? lu_ : eigen_lu_.matrixLU();
+  // (The small kernels' own factors, own_, imply their solve: the same instruction set and
+  // size limit.)
+  const Mat& factors = lapack_ || own_ ? lu_ : eigen_lu_.matrixLU();
   const long n = factors.rows();
   X.resize(n, B.cols());
   if (small_lu_solve(n, factors.data(), std::max<long>(1, n), source_row_.data(), B.cols(),

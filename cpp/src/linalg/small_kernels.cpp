@@ -3,6 +3,9 @@
 #include "minimax_track/linalg/small_kernels.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
 
 #include "minimax_track/linalg/isa.hpp"
 
@@ -237,6 +240,59 @@ bool small_gemm(long m, long n, long k, const double* A, long lda, bool transpos
 #else
   (void)m, (void)n, (void)k, (void)A, (void)lda, (void)transpose_a, (void)B, (void)ldb;
   (void)transpose_b, (void)C, (void)ldc, (void)accumulate;
+  return false;
+#endif
+}
+
+#if defined(MT_HAVE_SMALL_KERNELS)
+namespace {
+
+// Right-looking unblocked LU (dgetf2's order): per column the pivot, the row swap, the
+// column scaled by the pivot's reciprocal (its division when tiny, as dgetf2), and the
+// trailing columns' rank-1 update, 4 rows per FMA.
+__attribute__((target("avx2,fma"))) void small_lu_factor_avx2(long n, double* a, long ld,
+                                                              int* pivots) {
+  const double tiny = std::numeric_limits<double>::min();
+  for (long k = 0; k < n; ++k) {
+    double* col = a + k * ld;
+    long p = k;
+    double best = std::abs(col[k]);
+    for (long i = k + 1; i < n; ++i)
+      if (std::abs(col[i]) > best) best = std::abs(col[i]), p = i;
+    pivots[k] = int(p + 1);
+    if (p != k)
+      for (long j = 0; j < n; ++j) std::swap(a[j * ld + k], a[j * ld + p]);
+    const double pivot = col[k];
+    if (pivot == 0.0) continue;
+    if (std::abs(pivot) >= tiny) {
+      const double r = 1.0 / pivot;
+      for (long i = k + 1; i < n; ++i) col[i] *= r;
+    } else {
+      for (long i = k + 1; i < n; ++i) col[i] /= pivot;
+    }
+    for (long j = k + 1; j < n; ++j) {
+      double* cj = a + j * ld;
+      const double t = cj[k];
+      if (t == 0.0) continue;
+      const __m256d tv = _mm256_set1_pd(t);
+      long i = k + 1;
+      for (; i + 4 <= n; i += 4)
+        _mm256_storeu_pd(cj + i, _mm256_fnmadd_pd(_mm256_loadu_pd(col + i), tv, _mm256_loadu_pd(cj + i)));
+      for (; i < n; ++i) cj[i] = std::fma(-col[i], t, cj[i]);
+    }
+  }
+}
+
+}  // namespace
+#endif
+
+bool small_lu_factor(long n, double* lu, long ldlu, int* pivots) {
+#if defined(MT_HAVE_SMALL_KERNELS)
+  if (kernel_isa() != KernelIsa::kAvx2Fma || n > kSmallMax) return false;
+  small_lu_factor_avx2(n, lu, ldlu, pivots);
+  return true;
+#else
+  (void)n, (void)lu, (void)ldlu, (void)pivots;
   return false;
 #endif
 }

@@ -103,6 +103,42 @@ MT_TEST_MAIN {
       CHECK((X - lu.solve(B)).norm() <= 8.0 * double(n) * kEps * cond * X.norm());
     }
   }
+  // The LU factorisation: dgetrf's format, Eigen's row choices (Gaussian matrices have no
+  // ties), P W = L U to a backward error of a few n eps |W| (8 n eps as above).
+  for (long n : {1L, 2L, 5L, 14L, 17L, 33L, 64L}) {
+    const Mat W = mt_test::gaussian(n + 3, n, gen);  // stored with leading dimension n + 3
+    Mat lu = W;
+    Eigen::VectorXi piv(n);
+    const bool took = mt::small_lu_factor(n, lu.data(), n + 3, piv.data());
+    CHECK(took == avx2);
+    if (!took) continue;
+    const Mat F = lu.topRows(n), Wn = W.topRows(n);
+    const Mat L = Mat(F.triangularView<Eigen::UnitLower>()), U = Mat(F.triangularView<Eigen::Upper>());
+    Mat PW = Wn;
+    for (long k = 0; k < n; ++k) PW.row(k).swap(PW.row(piv(k) - 1));
+    CHECK((PW - L * U).norm() <= 8.0 * double(n) * kEps * Wn.norm());
+    Eigen::PartialPivLU<Mat> ref(Wn);
+    Eigen::VectorXi source(n), mine(n);
+    for (long i = 0; i < n; ++i) source(ref.permutationP().indices()(i)) = int(i), mine(i) = int(i);
+    for (long k = 0; k < n; ++k) std::swap(mine(k), mine(piv(k) - 1));
+    CHECK(source == mine);
+    CHECK(L.cwiseAbs().maxCoeff() <= 1.0);  // partial pivoting: |l_ij| <= 1
+  }
+  {
+    // A zero column: its pivot stays 0 in U and nothing below it is scaled (no NaN), as dgetrf.
+    Mat Z = mt_test::gaussian(4, 4, gen);
+    Z.col(1).setZero();
+    Eigen::VectorXi piv(4);
+    if (mt::small_lu_factor(4, Z.data(), 4, piv.data())) CHECK(Z(1, 1) == 0.0 && Z.allFinite());
+  }
+  {
+    // A tie for the pivot: the first of the equal moduli, as idamax (no swap here).
+    Mat T(2, 2);
+    T << 1.0, 2.0, -1.0, 3.0;
+    Eigen::VectorXi piv(2);
+    if (mt::small_lu_factor(2, T.data(), 2, piv.data())) CHECK(piv(0) == 1 && T(1, 0) == -1.0);
+  }
+  CHECK(!mt::small_lu_factor(mt::kSmallMax + 1, nullptr, 1, nullptr));
   CHECK(!mt::small_lu_solve(mt::kSmallMax + 1, nullptr, 1, nullptr, 0, nullptr, 1, nullptr, 1));
   // Nothing to solve: taken (with AVX2) without touching the null pointers.
   CHECK(mt::small_lu_solve(0, nullptr, 1, nullptr, 3, nullptr, 1, nullptr, 1) == avx2);

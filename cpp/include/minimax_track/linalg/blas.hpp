@@ -99,8 +99,10 @@ class LuFactor {
 
  private:
   const BlasBackend* lapack_ = nullptr;  // the library that factored W (never unmapped)
-  Mat lu_;                                // dgetrf's factors (lapack_)
-  Eigen::VectorXi pivots_;                // dgetrf's pivots (lapack_)
+  bool own_ = false;                      // the small kernels factored W (small_lu_factor)
+  Mat lu_;                                // dgetrf's factors and format (lapack_ or own_)
+  Eigen::VectorXi pivots_;                // dgetrf's pivots (lapack_ or own_)
+  Mat w_;                                 // W, for the condition estimate (own_)
   double norm1_ = 0.0;                    // ||W||_1, for dgecon (lapack_)
   Eigen::PartialPivLU<Mat> eigen_lu_;     // otherwise
   Eigen::VectorXi source_row_;            // row i of P B is row source_row_(i) of B

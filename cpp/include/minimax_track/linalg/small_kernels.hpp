@@ -32,4 +32,11 @@ bool small_gemm(long m, long n, long k, const double* A, long lda, bool transpos
 bool small_lu_solve(long n, const double* lu, long ldlu, const int* source_row, long nrhs,
                     const double* B, long ldb, double* X, long ldx);
 
+/// P W = L U with partial pivoting, in place on the column-major n x n `lu` (leading
+/// dimension ldlu), as LAPACK's dgetrf stores it: L unit lower below the diagonal, U on and
+/// above; pivots[k] = the 1-based row swapped with row k (the first largest |entry| of the
+/// column, as idamax). An exact zero pivot is left in U (the column is not scaled), as
+/// dgetrf does. Preconditions: n >= 0; pivots has n entries.
+bool small_lu_factor(long n, double* lu, long ldlu, int* pivots);
+
 }  // namespace mt
