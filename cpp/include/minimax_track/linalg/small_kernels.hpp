@@ -1,5 +1,5 @@
-// Dense kernels for small matrices (up to kSmallMax rows and columns): products and LU
-// solves by AVX2 + FMA code, for the sizes where neither the run-time BLAS (blas.hpp: its
+// Dense kernels for small matrices (up to kSmallMax rows and columns): products, LU
+// factorisations and LU solves by AVX2 + FMA code, for the sizes where neither the run-time BLAS (blas.hpp: its
 // call and packing overhead) nor Eigen's kernels (baseline x86-64: SSE2, no FMA) are fast.
 // At n = 14 (the quadrotor's Riccati equations) Eigen's product runs ~4.7 instructions per
 // multiply-add and its triangular solves more; these kernels do about one per two.
