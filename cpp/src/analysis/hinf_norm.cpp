@@ -146,7 +146,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   Mat T0, U0;
   if (n > 0 && !real_schur(A0, T0, U0))
     throw Error(ErrorCode::kNoConvergence, "hinf_norm: the real Schur form of A did not converge");
-  const double radius0 = n > 0 ? schur_eigenvalues(T0).cwiseAbs().maxCoeff() : 0.0;
+  const double radius0 = n > 0 ? spectral_radius_of(schur_eigenvalues(T0)) : 0.0;
   Mat A = A0, B = B0, C = C0;
   auto response = [&] {
     if (!(radius0 >= 1.0 - opt.tol.circle)) return FrequencyResponse::from_schur(T0, U0, B, C, D);
@@ -169,7 +169,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).
   // The Schur form already holds the poles: no third eigen-decomposition of A.
-  const double radius = poles.size() > 0 ? poles.cwiseAbs().maxCoeff() : 0.0;
+  const double radius = spectral_radius_of(poles);
   const double zero_level =
       1e-14 * (D.stableNorm() + (B.stableNorm() * C.stableNorm()) / (1.0 - radius + 1e-300));
   // The norm is at least sigma_max(D) = |G(infinity)| (maximum modulus: G is analytic outside

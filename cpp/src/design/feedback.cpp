@@ -29,7 +29,7 @@ Mat stabilising_gain(const Plant& pl, const DesignOptions& opt, Design& D, doubl
             "relative residual of the step-1 LQR Riccati equation");
       // dlqr's eigenvalues are of A - B K, formed as phi is below (each unit's inlined
       // product may round the last bit differently): no second eigenvalue problem.
-      radius = lq.E.size() ? lq.E.cwiseAbs().maxCoeff() : 0.0;
+      radius = spectral_radius_of(lq.E);
       return lq.K;
     }
     case FeedbackMethod::kPoles:

@@ -237,32 +237,26 @@ void LuFactor::compute(const Mat& W) {
   lapack_ = blas_backend_for(W.rows());
   const int n = int(W.rows());
   source_row_.resize(n);
-  // Below the BLAS's size: the small kernels' LU (dgetrf's format and pivoting, half the
-  // instructions of Eigen's at n = 14), with or without a loaded BLAS (the same bits either
-  // way). W is kept for the condition estimate, which is rare (pivot_ratio screens first).
   own_ = false;
-  if (!lapack_ && n > 0) {
-    lu_ = W;
-    pivots_.resize(n);
-    if (small_lu_factor(n, lu_.data(), n, pivots_.data())) {
-      own_ = true;
-      w_ = W;
-      for (int i = 0; i < n; ++i) source_row_(i) = i;
-      for (int i = 0; i < n; ++i) std::swap(source_row_(i), source_row_(pivots_(i) - 1));
-      return;
-    }
-  }
-  if (!lapack_) {
-    eigen_lu_.compute(W);
-    const auto& to = eigen_lu_.permutationP().indices();  // P B has row i of B at row to(i)
-    for (int i = 0; i < n; ++i) source_row_(to(i)) = i;
-    return;
-  }
   lu_ = W;
   pivots_.resize(n);
-  norm1_ = n ? W.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
-  int info = 0;  // > 0: an exact zero pivot, which pivot_ratio() reports as Inf
-  lapack_->dgetrf(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+  if (lapack_) {
+    norm1_ = n ? W.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
+    int info = 0;  // > 0: an exact zero pivot, which pivot_ratio() reports as Inf
+    lapack_->dgetrf(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+  } else {
+    // Below the BLAS's size: the small kernels' LU (dgetrf's format and pivoting, half the
+    // instructions of Eigen's at n = 14), with or without a loaded BLAS (the same bits either
+    // way). W is kept for the condition estimate, which is rare (pivot_ratio screens first).
+    own_ = n > 0 && small_lu_factor(n, lu_.data(), n, pivots_.data());
+    if (!own_) {
+      eigen_lu_.compute(W);
+      const auto& to = eigen_lu_.permutationP().indices();  // P B has row i of B at row to(i)
+      for (int i = 0; i < n; ++i) source_row_(to(i)) = i;
+      return;
+    }
+    w_ = W;
+  }
   // dgetrs swaps rows i and pivots(i) - 1 of B in turn: the same swaps on 0 .. n-1.
   for (int i = 0; i < n; ++i) source_row_(i) = i;
   for (int i = 0; i < n; ++i) std::swap(source_row_(i), source_row_(pivots_(i) - 1));

@@ -134,9 +134,8 @@ void complex_from_real_schur(const Mat& T, const Mat& U, CMat& Tc, CMat& Uc) {
     };
     right(Tc, m + 1);
     right(Uc, n);
-    Tc(m, m - 1) = 0.0;
   }
-  Tc.triangularView<Eigen::StrictlyLower>().setZero();
+  Tc.triangularView<Eigen::StrictlyLower>().setZero();  // the rotated-out entries' rounding
 }
 
 bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {

@@ -9,10 +9,14 @@
 
 namespace mt {
 
+double spectral_radius_of(const CVec& eigenvalues) {
+  return eigenvalues.size() ? eigenvalues.cwiseAbs().maxCoeff() : 0.0;
+}
+
 double spectral_radius(const Mat& A) {
   if (A.size() == 0) return 0.0;
   try {
-    return eigenvalues(A, "spectral_radius").cwiseAbs().maxCoeff();
+    return spectral_radius_of(eigenvalues(A, "spectral_radius"));
   } catch (const Error&) {
     return std::numeric_limits<double>::infinity();  // not converged: no stability claim
   }

@@ -10,12 +10,6 @@
 
 namespace mt {
 
-namespace {
-
-double radius_of(const Eigen::VectorXcd& E) { return E.size() ? E.cwiseAbs().maxCoeff() : 0.0; }
-
-}  // namespace
-
 LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, const Mat& X) {
   LqrResult res;
   res.S = X;
@@ -32,7 +26,7 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
                 "finite: R + B'XB is singular or the products overflow (max |X_ij| = " +
                     fmt(X.cwiseAbs().maxCoeff()) + ")");
   res.E = eigenvalues(closed, "A - B K");
-  const double radius = radius_of(res.E);
+  const double radius = spectral_radius_of(res.E);
   if (!(radius < 1.0))
     throw Error(ErrorCode::kNotVerified,
                 "the gain of the verified Riccati solution does not stabilise: spectral radius "
@@ -47,7 +41,7 @@ LqrResult dare_and_gain(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, 
   LqrResult res;
   const Eigen::VectorXcd& E = solved.closed_loop_eigenvalues;
   if (E.size() == A.rows() && solved.gain.rows() == B.cols() && solved.gain.allFinite() &&
-      radius_of(E) < 1.0) {
+      spectral_radius_of(E) < 1.0) {
     // The gain whose closed loop the solver verified, and that loop's eigenvalues from the
     // Schur form it already computed: no second solve, no second eigenvalue problem.
     res.S = solved.X;

@@ -13,6 +13,8 @@ using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 
 /// Spectral radius max |eig(A)|. A must be square.
 double spectral_radius(const Mat& A);
+/// max |lambda_i| of eigenvalues already computed (0 for none).
+double spectral_radius_of(const CVec& eigenvalues);
 
 /// Singular values, largest first (decompositions.hpp has the complex ones and the vectors).
 Vec singular_values(const Mat& A);
