@@ -17,6 +17,7 @@ static mt_bind::Register register_analysis([](py::module_& m) {
       .def_readwrite("rtol", &mt::HinfOptions::rtol)
       .def_readwrite("max_iter", &mt::HinfOptions::max_iter)
       .def_readwrite("rank_tol", &mt::HinfOptions::rank_tol)
+      .def_readwrite("riccati_test", &mt::HinfOptions::riccati_test)
       .def_readwrite("state_names", &mt::HinfOptions::state_names);
 
   py::class_<mt::HinfNorm>(m, "HinfNorm")
@@ -26,6 +27,8 @@ static mt_bind::Register register_analysis([](py::module_& m) {
       .def_readonly("input_direction", &mt::HinfNorm::input_direction)
       .def_readonly("output_direction", &mt::HinfNorm::output_direction)
       .def_readonly("iterations", &mt::HinfNorm::iterations)
+      .def_readonly("pencil_solves", &mt::HinfNorm::pencil_solves)
+      .def_readonly("verified_by", &mt::HinfNorm::verified_by)
       .def_readonly("sweep_max", &mt::HinfNorm::sweep_max)
       .def_readonly("sweep_points", &mt::HinfNorm::sweep_points)
       .def_readonly("removed_modes", &mt::HinfNorm::removed_modes);

@@ -153,3 +153,96 @@ def test_norm_just_above_sigma_max_of_d():
     g, w = mt.hinf_norm(sys)
     assert g >= 1.0
     assert dense_sigma(*sys, [w])[0] == pytest.approx(g, rel=1e-9)
+
+
+# A 7-state SISO system (radius 0.9, from a random sweep) whose level-set pencil Eigen's QZ
+# failed to converge on at 4 % of the levels near the first one: hinf_norm raised
+# "the QZ iteration of the level-set pencil did not converge" before 2026-12-25.
+QZ_HARD = (
+    [[2.0350980833657251e-01, -5.5221512987176069e-01, -1.8474971593144629e-01,
+      4.3267817611220616e-01, 6.4615159364709718e-01, -1.5104830896779685e-02,
+      -2.6757812257101476e-01],
+     [-4.3897901532921058e-01, -5.8674633567120597e-02, 7.1979033764179556e-01,
+      -4.3260767234438147e-01, 3.3445361142834862e-01, 1.0342896492548218e-01,
+      4.1038686353428561e-01],
+     [6.2660203370311096e-01, 1.3925461736803588e-01, 7.7019459719640959e-01,
+      3.4954533663622400e-01, -8.3323543101107206e-02, -3.3629782740586250e-01,
+      1.0862555984332247e+00],
+     [-5.7412826944985118e-01, -4.0216804523055261e-01, -1.5060979655723367e-01,
+      8.2598426093815502e-01, 4.0051736801988441e-01, 5.9256860557626923e-01,
+      -2.8447608569086170e-02],
+     [-4.5951501826875607e-01, -3.8857122064010437e-02, 5.0843059747432515e-02,
+      -6.2515463573439178e-01, -1.2837125057096599e-01, -3.7568053491193054e-01,
+      6.4239030687784338e-01],
+     [8.0571606695777358e-04, -1.2678963677026711e-01, 3.0745595844166845e-01,
+      -4.5379324395865994e-01, -5.8563188716145610e-02, -7.0125044946293991e-01,
+      1.8772121871169484e-01],
+     [-9.9571325991793680e-01, 3.8585070496524354e-01, -4.1513956722392825e-01,
+      -2.7477967935836523e-01, -7.6540683655698294e-01, -7.3426206857319251e-02,
+      -4.5932108285360734e-01]],
+    [[-4.8242517744410951e-01], [-1.3731958438463721e+00], [5.7187755208206492e-01],
+     [5.5086712118919726e-04], [9.1179260341479246e-02], [4.5046455972421023e-01],
+     [-2.4559326234037973e+00]],
+    [[-0.770150529884382, 1.059304852008936, -1.3683819723107895, -1.1644029091279922,
+      -0.6032771652512481, -0.8633512764505465, 0.4232555474184895]],
+    [[0.012984845401495316]],
+)
+
+
+@pytest.mark.parametrize("riccati_test", [True, False])
+@pytest.mark.parametrize("library", ["auto", "eigen"])
+def test_a_pencil_eigens_qz_gave_up_on(library, riccati_test):
+    from minimax_track import _core
+
+    before = mt.build_info()["blas"]
+    try:
+        mt.use_blas(library)
+        A, B, C, D = (np.array(x, dtype=float) for x in QZ_HARD)
+        opt = _core.HinfOptions()
+        opt.riccati_test = riccati_test
+        r = _core.hinf_norm(A, B, C, D, opt)
+    finally:
+        mt.use_blas(before["library"] or "eigen", min_size=before["min_size"] or 16)
+    # attained, and no point of a fine grid above the proven level
+    assert dense_sigma(A, B, C, D, [r.peak_frequency])[0] == pytest.approx(r.norm, rel=1e-12)
+    assert dense_sigma(A, B, C, D, np.linspace(0, np.pi, 20001)).max() <= r.upper
+    assert r.verified_by == ("riccati" if riccati_test else "sweep")
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_riccati_proof_and_pencil_agree(seed):
+    """The level proven by the bounded-real Riccati equation and the one the pencil and the
+    sweep decide bound the same norm: both within their 2 rtol of the attained peak."""
+    from minimax_track import _core
+
+    rng = np.random.default_rng(100 + seed)
+    A, B, C, D = random_stable(rng, 4 + 3 * seed, 2, 2, 0.6 + 0.07 * seed)
+    results = {}
+    for riccati_test in (True, False):
+        opt = _core.HinfOptions()
+        opt.riccati_test = riccati_test
+        results[riccati_test] = _core.hinf_norm(A, B, C, D, opt)
+    assert results[False].verified_by == "sweep" and results[False].sweep_points > 0
+    for r in results.values():
+        assert r.upper == pytest.approx(r.norm * (1 + 2e-8), rel=1e-15)
+    # the two attained lower bounds lie within 2 rtol of each other
+    assert results[True].norm == pytest.approx(results[False].norm, rel=2.5e-8)
+
+
+def test_the_minimax_loops_l2_gain_is_proven_by_its_riccati_equation():
+    """The quadrotor's game loop has a flat response (sigma_max within 4e-6 of gamma,
+    relative, from w = 0 to pi), so the start frequencies find its peak: one level, no
+    pencil, no sweep."""
+    from minimax_track import _core
+    from minimax_track.scenarios import design_quadrotor
+
+    d = design_quadrotor()
+    plant, w = d.plant, d.weights
+    A = d.phi - plant.B @ d.Kx2
+    Bw = np.linalg.solve(np.linalg.cholesky(w.Rd), d.Bd.T).T
+    ev, V = np.linalg.eigh(w.Q2)
+    C = np.vstack([V @ np.diag(np.sqrt(np.maximum(ev, 0))) @ V.T @ plant.Cr,
+                   -np.linalg.cholesky(w.Ru).T @ d.Kx2])
+    r = _core.hinf_norm(A, Bw, C, np.zeros((C.shape[0], Bw.shape[1])), _core.HinfOptions())
+    assert r.verified_by == "riccati" and r.iterations == 1 and r.pencil_solves == 0
+    assert r.norm == pytest.approx(d.gamma, rel=1e-6)

@@ -729,6 +729,7 @@ class FiniteHorizon:
     def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
 class HinfOptions:
+    riccati_test: bool
     def __init__(self) -> None:
         ...
     @property
@@ -772,6 +773,9 @@ class HinfNorm:
     def peak_frequency(self) -> float:
         ...
     @property
+    def pencil_solves(self) -> int:
+        ...
+    @property
     def removed_modes(self) -> int:
         ...
     @property
@@ -782,6 +786,9 @@ class HinfNorm:
         ...
     @property
     def upper(self) -> float:
+        ...
+    @property
+    def verified_by(self) -> str:
         ...
 class DecayBound:
     @property

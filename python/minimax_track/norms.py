@@ -85,8 +85,10 @@ def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):
 
 def hinf_norm_result(sys, *, dt=None, rtol=1e-8, max_iter=None, state_names=None):
     """The core's full result of :func:`hinf_norm` (``norm``, ``upper``, ``peak_frequency``
-    in rad/sample, ``input_direction``, ``output_direction``, ``iterations``, ``sweep_max``,
-    ``removed_modes``) and the system's dt (True: none). ``state_names`` (n strings) name
+    in rad/sample, ``input_direction``, ``output_direction``, ``iterations``,
+    ``pencil_solves``, ``verified_by`` (``"riccati"``: the level ``upper`` has a verified
+    stabilising bounded-real Riccati solution; ``"sweep"``: the pencil found no crossing
+    there and a frequency sweep confirmed it), ``sweep_max``, ``removed_modes``) and the system's dt (True: none). ``state_names`` (n strings) name
     the states in the error about a mode the system sees (default: the system's own
     labels, else x<i>)."""
     A, B, C, D, sys_dt, names = _discrete_statespace(sys, dt)

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "minimax_track/analysis/circle_split.hpp"
+#include "minimax_track/analysis/level_set.hpp"
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
@@ -19,12 +20,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A pencil eigenvalue within this of the unit circle is a crossing. A true crossing is
-// computed to about eps / (distance to its partner) ~ 1e-12 at the levels used (at least
-// 2 rtol below a peak); a false one only costs a midpoint evaluation that does not raise
-// the bound, which ends the iteration.
-constexpr double kCrossing = 1e-6;
-
 // The verification sweep: a uniform grid offset from the starting frequencies, plus points
 // around the angle of each resonant pole (within kResonant of the circle) at multiples of its
 // distance to the circle; elsewhere the response is smooth on the grid's scale.
@@ -32,55 +27,11 @@ constexpr int kSweepMin = 64;
 // Golden-section steps that shrink a sweep interval to ~1e-13 of itself (0.618^60).
 constexpr int kGoldenSteps = 60;
 constexpr double kResonant = 0.2;
-
-// Frequencies in [0, pi] where sigma_max(G(e^{jw})) = gamma: the unit-circle eigenvalues
-// of the level-gamma symplectic pencil (see the header).
-std::vector<double> crossings(const Mat& A, const Mat& B0, const Mat& C0, const Mat& D0,
-                              double gamma) {
-  const long n = A.rows();
-  // The level gamma of G is the level 1 of G / gamma = D / gamma + C~ (zI - A)^-1 B~ with
-  // B~ = B t / sqrt(gamma), C~ = C / (t sqrt(gamma)), t^2 = |C| / |B|: |B~| = |C~|, so that
-  // neither gamma^2 nor B B' overflows or underflows at extreme scales (the fuzz found
-  // B = 1e300, C = 1e-101 giving gamma^2 = Inf).
-  const double bn = B0.stableNorm(), cn = C0.stableNorm();
-  const double t = (bn > 0.0 && cn > 0.0) ? std::sqrt(cn) / std::sqrt(bn) : 1.0;
-  const Mat B = B0 * (t / std::sqrt(gamma)), C = C0 / (t * std::sqrt(gamma)), D = D0 / gamma;
-  Mat R = -D.transpose() * D;
-  R.diagonal().array() += 1.0;
-  Cholesky llt(R);  // gamma > sigma_max(D), so R > 0
-  if (!llt.ok())
-    throw Error(ErrorCode::kBreakdown, "hinf_norm: gamma^2 I - D'D is not positive definite "
-                                       "at gamma = " + fmt(gamma));
-  const Mat RDC = llt.solve(D.transpose() * C), RB = llt.solve(B.transpose());
-  const Mat Ab = A + B * RDC, G = B * RB, H = C.transpose() * C + (C.transpose() * D) * RDC;
-  std::vector<double> w;
-  auto keep = [&](std::complex<double> lambda) {
-    if (std::abs(std::abs(lambda) - 1.0) <= kCrossing) w.push_back(std::abs(std::arg(lambda)));
-  };
-  // The QZ iteration on the pencil itself. Turning it into the matrix E^-1 F (with Ab'^-1)
-  // was 2-3x faster but lost crossings near a sharp peak (the quadrotor's game loop at
-  // 2 x gamma: the sweep then found more than the level set), even with rcond(Ab) > 1e-6.
-  Mat F = Mat::Zero(2 * n, 2 * n), E = Mat::Zero(2 * n, 2 * n);
-  F.topLeftCorner(n, n) = Ab;
-  F.topRightCorner(n, n) = G;
-  F.bottomRightCorner(n, n).setIdentity();
-  E.topLeftCorner(n, n).setIdentity();
-  E.bottomLeftCorner(n, n) = H;
-  E.bottomRightCorner(n, n) = Ab.transpose();
-  CVec alpha;
-  Vec beta;
-  if (!generalized_eigenvalues(F, E, alpha, beta))  // LAPACK's dggev from min_size rows
-    throw Error(ErrorCode::kNoConvergence, "hinf_norm: the QZ iteration of the level-set pencil "
-                                           "did not converge (or the pencil overflowed) at "
-                                           "gamma = " + fmt(gamma));
-  const double scale = std::max(F.norm(), E.norm());
-  for (long i = 0; i < 2 * n; ++i) {
-    if (std::abs(beta(i)) <= std::numeric_limits<double>::epsilon() * scale) continue;  // infinite
-    keep(alpha(i) / beta(i));
-  }
-  std::sort(w.begin(), w.end());
-  return w;
-}
+// The Riccati test's residual, relative to rtol: the residual is X's backward error (X
+// solves the equation with H moved by it), a hundredth of the level's margin 2 rtol.
+constexpr double kCertificateResidual = 1e-2;
+// Offset of the two probes beside the start's best (rad/sample).
+constexpr double kProbe = 1e-5;
 
 // Frequencies of the first lower bound: 0, pi and the angle of every pole.
 std::vector<double> start_frequencies(const CVec& poles) {
@@ -166,6 +117,16 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     if (s > lb) lb = s, w_peak = w;
   };
   for (double w : start_frequencies(poles)) raise_to(w);
+  // A level is tested by its Riccati equation only when it is likely to have no crossing
+  // (a failed test runs ~40 doublings, as much as the pencil): first when the start's best
+  // is a local maximum to kProbe (it often is the peak: 0, pi, a lightly damped pole, the
+  // flat response of a minimax loop), later when the last step of the iteration raised the
+  // bound by less than sqrt(2 rtol) (the next is then within rtol: quadratic convergence).
+  bool likely_peak = opt.riccati_test;
+  for (double h : {-kProbe, kProbe}) {
+    const double w = std::clamp(w_peak + h, 0.0, kPi), level = (1.0 + 2.0 * opt.rtol) * lb;
+    if (G.sigma_max_above(w, level) > level) likely_peak = false;
+  }
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).
   // The Schur form already holds the poles: no third eigen-decomposition of A.
@@ -180,6 +141,15 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
       D.size() > 0 ? (1.0 + 2.0 * opt.rtol) * singular_values(D)(0) : 0.0;
   const double floor = std::max(zero_level, d_level);
 
+  // The result: lb attained at w_peak, and a level proven to bound the norm.
+  auto result = [&](double upper, const char* verified_by) {
+    out.norm = lb;
+    out.upper = upper;
+    out.peak_frequency = w_peak;
+    out.verified_by = verified_by;
+    G.sigma_max(w_peak, &out.input_direction, &out.output_direction);
+    return out;
+  };
   for (int attempt = 0; attempt < 2; ++attempt) {
     bool converged = false;
     while (out.iterations < opt.max_iter * (attempt + 1)) {
@@ -187,13 +157,20 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
       ++out.iterations;
       const double gamma = std::max((1.0 + 2.0 * opt.rtol) * lb, floor);
       if (gamma == 0.0 || A.rows() == 0) { converged = true; break; }
-      const std::vector<double> w = crossings(A, B, C, D, gamma);
+      const LevelSet level = level_set(A, B, C, D, gamma);
+      // The Riccati test first (a verified stabilising solution proves no crossing: the
+      // level bounds the norm, no sweep needed); the pencil's crossings when it fails.
+      if (likely_peak && no_crossing_certified(level, kCertificateResidual * opt.rtol))
+        return result(gamma, "riccati");
+      ++out.pencil_solves;
+      const std::vector<double> w = crossings(level);
       double best = 0.0, w_best = 0.0;
       for (size_t i = 0; i + 1 < w.size(); ++i) {
         const double mid = 0.5 * (w[i] + w[i + 1]), s = G.sigma_max_above(mid, best);
         if (s > best) best = s, w_best = mid;
       }
       if (best <= gamma) { converged = true; break; }  // no crossing left (or only false ones)
+      likely_peak = opt.riccati_test && best - lb < std::sqrt(2.0 * opt.rtol) * lb;
       lb = best, w_peak = w_best;
     }
     if (!converged)
@@ -210,13 +187,8 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     }
     out.sweep_max = smax;
     out.sweep_points = int(sweep.size());
-    if (smax <= std::max((1.0 + 2.0 * opt.rtol) * lb, floor)) {
-      out.norm = lb;
-      out.upper = std::max((1.0 + 2.0 * opt.rtol) * lb, floor);
-      out.peak_frequency = w_peak;
-      G.sigma_max(w_peak, &out.input_direction, &out.output_direction);
-      return out;
-    }
+    if (smax <= std::max((1.0 + 2.0 * opt.rtol) * lb, floor))
+      return result(std::max((1.0 + 2.0 * opt.rtol) * lb, floor), "sweep");
     // The sweep found more: climb to the top of its peak (golden section on the sweep's
     // spacing around it) and iterate once more from there.
     double a = std::max(0.0, w_smax - kPi / kSweepMin), b = std::min(kPi, w_smax + kPi / kSweepMin);

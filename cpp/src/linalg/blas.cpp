@@ -215,7 +215,11 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
   if (!F.allFinite() || !E.allFinite()) return false;  // as real_schur
   const BlasBackend* b = blas_backend_for(F.rows());
-  if (!b) return eigen_generalized_eigenvalues(F, E, alpha, beta);
+  if (!b) {
+    b = g_blas_backend.load(std::memory_order_acquire);  // LAPACK's at any size (header)
+    if (eigen_generalized_eigenvalues(F, E, alpha, beta, /*retry=*/!b)) return true;
+    if (!b) return false;
+  }
   const int n = int(F.rows()), one = 1;
   Mat A = F, B = E;  // overwritten by the generalized Schur form
   Vec ar(n), ai(n);

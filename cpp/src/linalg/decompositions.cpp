@@ -138,12 +138,29 @@ void complex_from_real_schur(const Mat& T, const Mat& U, CMat& Tc, CMat& Uc) {
   Tc.triangularView<Eigen::StrictlyLower>().setZero();  // the rotated-out entries' rounding
 }
 
-bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
+namespace {
+
+bool eigen_qz(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
   Eigen::GeneralizedEigenSolver<Mat> ges(F, E, false);
   if (ges.info() != Eigen::Success) return false;
   alpha = ges.alphas();
   beta = ges.betas();
   return true;
+}
+
+}  // namespace
+
+bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta,
+                                   bool retry) {
+  if (eigen_qz(F, E, alpha, beta)) return true;
+  if (!retry) return false;
+  // The same eigenvalues from other starting points: the transposed pencil, then the pencil
+  // reflected by a fixed Householder matrix (Q F Q, Q E Q). More iterations did not help.
+  if (eigen_qz(F.transpose(), E.transpose(), alpha, beta)) return true;
+  Vec v = Vec::Ones(F.rows());
+  v(0) += 1.0;
+  Mat Q = Mat::Identity(F.rows(), F.rows()) - (2.0 / v.squaredNorm()) * v * v.transpose();
+  return eigen_qz(Q * F * Q, Q * E * Q, alpha, beta);
 }
 
 }  // namespace mt

@@ -1,6 +1,7 @@
-// The discrete-time H-infinity norm (level set on the symplectic pencil) against closed
-// forms and dense frequency sweeps, the removal of unit-circle modes the transfer function
-// does not see, and the refusal of those it does.
+// The discrete-time H-infinity norm (level set on the symplectic pencil, levels certified by
+// their bounded-real Riccati equation) against closed forms and dense frequency sweeps, the
+// removal of unit-circle modes the transfer function does not see, and the refusal of those
+// it does.
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "support.hpp"
 #include "minimax_track/analysis/frequency_response.hpp"
 #include "minimax_track/analysis/hinf_norm.hpp"
+#include "minimax_track/analysis/level_set.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/factorizations.hpp"
 
@@ -95,11 +97,14 @@ MT_TEST_MAIN {
     CHECK(std::isfinite(G.sigma_max(1.0)));
   }
   // 1 / (z - a): |G| = 1 / |e^{jw} - a|, largest at w = 0 for a > 0 and at pi for a < 0.
+  // The start frequencies (0 and pi) hold the peak, so the first level is certified by its
+  // Riccati equation: no pencil, no sweep.
   for (double a : {0.5, -0.5, 0.9}) {
     auto r = mt::hinf_norm(scalar(a), scalar(1.0), scalar(1.0), scalar(0.0));
     CHECK(std::abs(r.norm - 1.0 / (1.0 - std::abs(a))) < 1e-12 * r.norm);
     CHECK(std::abs(r.peak_frequency - (a > 0 ? 0.0 : kPi)) < 1e-12);
     CHECK(r.upper >= r.norm && r.sweep_max <= r.upper);
+    CHECK(r.verified_by == "riccati" && r.iterations == 1 && r.pencil_solves == 0);
   }
   // A resonance (poles 0.995 e^{+-j}): the peak is near w = 1 and sharp; the result must
   // bracket the dense maximum within rtol (1e-8) and never exceed it by more than that.
@@ -114,10 +119,35 @@ MT_TEST_MAIN {
     const double ref = dense_max(A, B, C, scalar(0.05));
     CHECK(r.norm >= ref * (1 - 2e-8) && r.norm <= ref * (1 + 1e-12));
     CHECK(std::abs(r.peak_frequency - th) < 1e-2);
+    // The peak is off the pole's angle (a probe beside it is higher): the pencil first.
+    CHECK(r.pencil_solves >= 1);
   }
-  // Random MIMO systems with D, against the dense sweep.
+  // The Riccati test of a level: certified just above the norm (by more than the 2e-8 the
+  // result promises, so a level the norm's own rounding cannot reach), refused below it,
+  // where the pencil has crossings. The doubling must not converge through a crossing.
+  {
+    std::mt19937 gen(5);
+    for (int trial = 0; trial < 30; ++trial) {
+      const int n = 1 + trial % 12, m = 1 + trial % 3, p = 1 + (trial / 2) % 3;
+      const Mat A = random_stable(n, gen, 0.3 + 0.69 * (trial % 6) / 5.0);
+      const Mat B = mt_test::gaussian(n, m, gen), C = mt_test::gaussian(p, n, gen);
+      const Mat D = (trial % 2 ? 0.1 : 0.0) * mt_test::gaussian(p, m, gen);
+      const double norm = mt::hinf_norm(A, B, C, D).norm;
+      const mt::LevelSet above = mt::level_set(A, B, C, D, norm * (1 + 1e-6));
+      CHECK(mt::no_crossing_certified(above, 1e-10));
+      CHECK(mt::crossings(above).empty());
+      const mt::LevelSet below = mt::level_set(A, B, C, D, norm * (1 - 1e-4));
+      CHECK(!mt::no_crossing_certified(below, 1e-10));
+      CHECK(!mt::crossings(below).empty());
+    }
+  }
+  // Random MIMO systems with D, against the dense sweep; each result names its proof: the
+  // Riccati test (no sweep run) or the pencil and the sweep, which decide alone without the
+  // Riccati test.
   {
     std::mt19937 gen(7);
+    mt::HinfOptions pencil_only;
+    pencil_only.riccati_test = false;
     for (int trial = 0; trial < 20; ++trial) {
       const int n = 2 + trial % 9, m = 1 + trial % 3, p = 1 + (trial / 3) % 3;
       Mat A = random_stable(n, gen, 0.3 + 0.65 * (trial % 5) / 4.0);
@@ -129,6 +159,13 @@ MT_TEST_MAIN {
       CHECK(std::abs(mt::FrequencyResponse(A, B, C, D).sigma_max(r.peak_frequency) - r.norm) <=
             1e-13 * r.norm);
       CHECK(r.input_direction.size() == m && std::abs(r.input_direction.norm() - 1) < 1e-12);
+      CHECK(r.verified_by == "riccati" || r.verified_by == "sweep");
+      CHECK(r.verified_by != "riccati" || r.sweep_points == 0);
+      CHECK(r.verified_by != "sweep" || (r.sweep_points > 0 && r.sweep_max <= r.upper));
+      CHECK(r.pencil_solves <= r.iterations);
+      const mt::HinfNorm t = mt::hinf_norm(A, B, C, D, pencil_only);
+      CHECK(t.verified_by == "sweep" && t.pencil_solves == t.iterations);
+      CHECK(t.norm >= ref * (1 - 2e-8) && t.norm <= ref * (1 + 1e-10));
     }
   }
   // A unit-circle mode the input does not reach is removed: diag(0.5, 1) with B = e0.

@@ -1,13 +1,14 @@
 // The H-infinity norm of a discrete-time system, ||G||_inf = max_w sigma_max(G(e^{jw})),
 // G(z) = C (zI - A)^-1 B + D, by the level-set method of Boyd-Balakrishnan and
 // Bruinsma-Steinbuch in discrete time: at a level gamma > sigma_max(D) the frequencies with
-// sigma_max(G(e^{jw})) = gamma are the unit-circle eigenvalues e^{jw} of the symplectic pencil
+// sigma_max(G(e^{jw})) = gamma are the unit-circle eigenvalues e^{jw} of a symplectic pencil
+// (analysis/level_set.hpp), so the midpoints of the crossing frequencies raise a lower bound
+// quadratically until no crossing is left at (1 + 2 rtol) times it.
 //
-//   [[Ab, G], [0, I]] - lambda [[I, 0], [H, Ab']],   R = gamma^2 I - D'D,
-//   Ab = A + B R^-1 D'C,  G = B R^-1 B',  H = C'(I + D R^-1 D') C,
-//
-// so the midpoints of the crossing frequencies raise a lower bound quadratically until no
-// crossing is left at (1 + 2 rtol) times it. The result is verified on a frequency sweep.
+// Each level is first tested by its bounded-real Riccati equation: a verified stabilising
+// solution proves there is no crossing, so the level bounds the norm (no sweep needed).
+// Only when that test fails are the pencil's eigenvalues computed (QZ, ~2-4x the cost of the
+// doubling at n = 14), and a result decided by the pencil is verified on a frequency sweep.
 #pragma once
 
 #include <string>
@@ -25,6 +26,9 @@ struct HinfOptions {
   /// Relative threshold below which a channel's part on or outside the unit circle counts
   /// as vanishing (its Markov parameters are rounding; analysis/circle_split.hpp).
   double rank_tol = 1e-8;
+  /// Test levels by their Riccati equation before the pencil (false: the pencil and the
+  /// sweep decide every level, for comparisons).
+  bool riccati_test = true;
   std::vector<std::string> state_names;  ///< for messages (x<i> where absent)
   Tolerances tol;  ///< tol.circle: |lambda| >= 1 - tol.circle counts as on or outside the circle
 };
@@ -38,8 +42,12 @@ struct HinfNorm {
   double peak_frequency = 0.0;  ///< w_peak, rad/sample in [0, pi]
   CVec input_direction;         ///< m: unit right singular vector of G(e^{j w_peak})
   CVec output_direction;        ///< p: unit left singular vector
-  int iterations = 0;           ///< level-set iterations (pencil eigenvalue problems)
-  double sweep_max = 0.0;       ///< largest sigma_max on the verification sweep
+  int iterations = 0;           ///< levels tested (each by the Riccati test, then the pencil)
+  int pencil_solves = 0;        ///< levels where the Riccati test failed: pencil eigenvalues
+  /// "riccati": the level `upper` has a verified stabilising bounded-real Riccati solution;
+  /// "sweep": the pencil found no crossing there and no sweep point exceeds it.
+  std::string verified_by;
+  double sweep_max = 0.0;       ///< largest sigma_max on the verification sweep (0: none run)
   int sweep_points = 0;
   int removed_modes = 0;        ///< modes on or outside the circle, unseen and removed
 };
@@ -50,8 +58,8 @@ struct HinfNorm {
 /// invariant subspace first, split_at_circle); else Error(kAssumption) names the mode and the
 /// states it lives on.
 /// n = 0 gives sigma_max(D). Never hangs: the iteration is capped (kNoConvergence), polls
-/// check_cancelled(), and a sweep that finds a larger value than the result restarts the
-/// iteration from it once before Error(kNotVerified).
+/// check_cancelled(), and a sweep that finds a larger value than the pencil's result
+/// restarts the iteration from it once before Error(kNotVerified).
 HinfNorm hinf_norm(const Mat& A, const Mat& B, const Mat& C, const Mat& D,
                    const HinfOptions& options = {});
 

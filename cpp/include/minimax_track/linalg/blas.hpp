@@ -80,7 +80,12 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U);
 /// The generalized eigenvalues lambda_i = alpha_i / beta_i of the pencil F - lambda E
 /// (beta_i = 0: infinite), by LAPACK's dggev (QZ) when the BLAS is loaded and F has at least
 /// min_size rows, else Eigen's GeneralizedEigenSolver (unblocked, ~1.5-3x slower from ~60
-/// rows). Returns false when the QZ iteration did not converge or the pencil is not finite.
+/// rows). Eigen's QZ gives up on some pencils that LAPACK's solves: level-set pencils
+/// within ~1e-10 of a tangent level (23 of 6000 random levels near their norm, measured)
+/// or with a pair of crossings close together (a 7-state system at 4 % of the levels near
+/// its first). Then LAPACK's when loaded; else Eigen's again on the transposed pencil and on
+/// a reflected one (which solved 17 of the 23). Returns false when the QZ iteration did not
+/// converge or the pencil is not finite.
 /// Preconditions: F and E square, of one size.
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
 /// An LU factorization with partial pivoting of a square matrix, by LAPACK's dgetrf when

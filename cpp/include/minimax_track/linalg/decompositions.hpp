@@ -73,7 +73,9 @@ bool eigen_real_schur(const Mat& S, Mat& T);  // T alone (no U accumulated)
 /// Preconditions: T quasi-triangular (nothing below its first subdiagonal), U square.
 void complex_from_real_schur(const Mat& T, const Mat& U, CMat& Tc, CMat& Uc);
 /// Eigen's QZ: the generalized eigenvalues alpha_i / beta_i of the pencil (F, E); false when
-/// the iteration did not converge. The fallback of blas.hpp's generalized_eigenvalues.
-bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta);
+/// the iteration did not converge (with retry: nor on two equivalent pencils, see blas.hpp's
+/// generalized_eigenvalues, whose fallback this is).
+bool eigen_generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta,
+                                   bool retry = false);
 
 }  // namespace mt
