@@ -38,7 +38,7 @@ FiniteHorizon finite_horizon(const Design& D, const Mat& B, const Mat& Ru, const
     fh.s.row(k) = (QH * dr.row(k).transpose() + D.phi.transpose() * Wis).transpose();
     fh.Kx2[k] = Ru_llt.solve(B.transpose() * WiP * D.phi);
     fh.feedforward.row(k) = Ru_llt.solve_vector(B.transpose() * Wis).transpose();
-    if (!fh.P[k].allFinite())
+    if (!all_finite(fh.P[k]))
       throw Error(ErrorCode::kBreakdown, "finite-horizon recursion overflowed at k = " +
                                              std::to_string(k));
   }

@@ -173,13 +173,13 @@ bool lapack_real_schur(const BlasBackend* b, const Mat& S, Mat& T, Mat* U) {
 bool real_schur(const Mat& S, Mat& T, Mat& U) {
   // NaN or Inf: no Schur form, and LAPACK's QR sweeps would spin to their iteration cap
   // (measured: 27 s at n = 120).
-  if (!S.allFinite()) return false;
+  if (!all_finite(S)) return false;
   const BlasBackend* b = blas_backend_for(S.rows());
   return b ? lapack_real_schur(b, S, T, &U) : eigen_real_schur(S, T, U);
 }
 
 bool real_schur(const Mat& S, Mat& T) {
-  if (!S.allFinite()) return false;  // as above
+  if (!all_finite(S)) return false;  // as above
   const BlasBackend* b = blas_backend_for(S.rows());
   return b ? lapack_real_schur(b, S, T, nullptr) : eigen_real_schur(S, T);
 }
@@ -213,7 +213,7 @@ bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
 }
 
 bool generalized_eigenvalues(const Mat& F, const Mat& E, CVec& alpha, Vec& beta) {
-  if (!F.allFinite() || !E.allFinite()) return false;  // as real_schur
+  if (!all_finite(F) || !all_finite(E)) return false;  // as real_schur
   const BlasBackend* b = blas_backend_for(F.rows());
   if (!b) {
     b = g_blas_backend.load(std::memory_order_acquire);  // LAPACK's at any size (header)

@@ -75,6 +75,9 @@ double min_eig_relative(const Mat& A) {
   return ev(0) / scale;
 }
 
-bool all_finite(const Mat& A) { return A.allFinite(); }
+// NaN and Inf make the (vectorised) sum non-finite, so the entries are looked at one by one
+// only then (the sum may also have overflowed). allFinite alone, a branch per entry, was
+// ~5 % of a Riccati doubling step at n = 14.
+bool all_finite(const Mat& A) { return std::isfinite(A.sum()) || A.allFinite(); }
 
 }  // namespace mt

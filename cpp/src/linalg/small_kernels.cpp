@@ -144,27 +144,115 @@ __attribute__((target("avx2,fma"), always_inline)) inline __m256d lu_entry(const
   return _mm256_broadcast_sd(F + j * np + i);
 }
 
-// The LU solve, 4 right-hand sides at a time: the factors padded to a multiple of 4 rows and
-// columns with the identity, P B with zero rows, then L y = P b and U x = y by row blocks of
-// 4. A block's update from the rows solved before it is vectorised over its 4 rows (4
-// independent sums, one per right-hand side); the 4 x 4 triangle on the diagonal over the 4
-// right-hand sides, after a transpose. Padded rows stay 0 (their L and U rows are the
-// identity's), so no row needs a test.
+// The 4 x 4 triangles on the diagonal of the LU solve's row block i0, over one group of 4
+// right-hand sides (a_c: rows i0..i0+3 of column c), through a transpose: unit lower
+// (forward) and upper with the pivots (backward).
+__attribute__((target("avx2,fma"), always_inline)) inline void lower_triangle(
+    const double* F, long np, long i0, __m256d& a0, __m256d& a1, __m256d& a2, __m256d& a3) {
+  transpose_4x4(a0, a1, a2, a3);  // a_r: row i0 + r of the 4 right-hand sides
+  a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0), a0, a1);
+  a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0), a0, a2);
+  a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 1), a1, a2);
+  a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0), a0, a3);
+  a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 1), a1, a3);
+  a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 2), a2, a3);
+  transpose_4x4(a0, a1, a2, a3);
+}
+
+__attribute__((target("avx2,fma"), always_inline)) inline void upper_triangle(
+    const double* F, long np, long i0, __m256d& a0, __m256d& a1, __m256d& a2, __m256d& a3) {
+  transpose_4x4(a0, a1, a2, a3);
+  a3 = _mm256_div_pd(a3, lu_entry(F, np, i0 + 3, i0 + 3));
+  a2 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 3), a3, a2), lu_entry(F, np, i0 + 2, i0 + 2));
+  a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 2), a2, a1);
+  a1 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 3), a3, a1), lu_entry(F, np, i0 + 1, i0 + 1));
+  a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 1), a1, a0);
+  a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 2), a2, a0);
+  a0 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 3), a3, a0), lu_entry(F, np, i0, i0));
+  transpose_4x4(a0, a1, a2, a3);
+}
+
+// L y = P b and U x = y on the packed right-hand sides Y (column c at Y + c np; 4 of them,
+// or 8 with Two: two independent groups in one pass, so that the chains of dependent FMAs
+// and divisions of one group overlap the other's; each column's operations and their order
+// are those of a group alone, so the bits are too). The accumulators are named variables
+// (see small_gemm_block).
+template <bool Two>
+__attribute__((target("avx2,fma"), always_inline)) inline void lu_solve_packed(const double* F,
+                                                                            long np, double* Y) {
+  const __m256d z = _mm256_setzero_pd();
+#define MT_LU_LOAD                                                                    \
+  __m256d a0 = _mm256_load_pd(Y + i0), a1 = _mm256_load_pd(Y + np + i0);             \
+  __m256d a2 = _mm256_load_pd(Y + 2 * np + i0), a3 = _mm256_load_pd(Y + 3 * np + i0); \
+  __m256d b0 = Two ? _mm256_load_pd(Y + 4 * np + i0) : z;                             \
+  __m256d b1 = Two ? _mm256_load_pd(Y + 5 * np + i0) : z;                             \
+  __m256d b2 = Two ? _mm256_load_pd(Y + 6 * np + i0) : z;                             \
+  __m256d b3 = Two ? _mm256_load_pd(Y + 7 * np + i0) : z;
+#define MT_LU_UPDATE(p)                                                      \
+  {                                                                          \
+    const __m256d f = _mm256_load_pd(F + (p) * np + i0);                     \
+    a0 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + (p)), a0);              \
+    a1 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + np + (p)), a1);         \
+    a2 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 2 * np + (p)), a2);     \
+    a3 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 3 * np + (p)), a3);     \
+    if constexpr (Two) {                                                     \
+      b0 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 4 * np + (p)), b0);   \
+      b1 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 5 * np + (p)), b1);   \
+      b2 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 6 * np + (p)), b2);   \
+      b3 = _mm256_fnmadd_pd(f, _mm256_broadcast_sd(Y + 7 * np + (p)), b3);   \
+    }                                                                        \
+  }
+#define MT_LU_STORE                                       \
+  _mm256_store_pd(Y + i0, a0);                            \
+  _mm256_store_pd(Y + np + i0, a1);                       \
+  _mm256_store_pd(Y + 2 * np + i0, a2);                   \
+  _mm256_store_pd(Y + 3 * np + i0, a3);                   \
+  if constexpr (Two) {                                    \
+    _mm256_store_pd(Y + 4 * np + i0, b0);                 \
+    _mm256_store_pd(Y + 5 * np + i0, b1);                 \
+    _mm256_store_pd(Y + 6 * np + i0, b2);                 \
+    _mm256_store_pd(Y + 7 * np + i0, b3);                 \
+  }
+  for (long i0 = 0; i0 < np; i0 += 4) {  // L y = P b
+    MT_LU_LOAD
+    for (long p = 0; p < i0; ++p) MT_LU_UPDATE(p)
+    lower_triangle(F, np, i0, a0, a1, a2, a3);
+    if constexpr (Two) lower_triangle(F, np, i0, b0, b1, b2, b3);
+    MT_LU_STORE
+  }
+  for (long i0 = np - 4; i0 >= 0; i0 -= 4) {  // U x = y
+    MT_LU_LOAD
+    for (long p = i0 + 4; p < np; ++p) MT_LU_UPDATE(p)
+    upper_triangle(F, np, i0, a0, a1, a2, a3);
+    if constexpr (Two) upper_triangle(F, np, i0, b0, b1, b2, b3);
+    MT_LU_STORE
+  }
+#undef MT_LU_LOAD
+#undef MT_LU_UPDATE
+#undef MT_LU_STORE
+}
+
+// The LU solve: the factors padded to a multiple of 4 rows and columns with the identity,
+// P B with zero rows, then L y = P b and U x = y by row blocks of 4 (lu_solve_packed), 8
+// right-hand sides at a time (4 for the last ones). A block's update from the rows solved
+// before it is vectorised over its 4 rows (independent sums, one per right-hand side); the
+// 4 x 4 triangle on the diagonal over 4 right-hand sides, after a transpose. Padded rows
+// stay 0 (their L and U rows are the identity's), so no row needs a test.
 __attribute__((target("avx2,fma"))) void small_lu_solve_avx2(long n, const double* lu, long ldlu,
                                                              const int* source_row, long nrhs,
                                                              const double* B, long ldb, double* X,
                                                              long ldx) {
   alignas(32) double F[kPackRows * kPackRows];  // the factors, column p at F + p np
-  alignas(32) double Y[4 * kPackRows];          // 4 right-hand sides, column c at Y + c np
+  alignas(32) double Y[8 * kPackRows];          // 8 right-hand sides, column c at Y + c np
   const long np = (n + 3) / 4 * 4;
   for (long p = 0; p < np; ++p) {
     double* col = F + p * np;
     if (p < n) std::copy(lu + p * ldlu, lu + p * ldlu + n, col);
     for (long i = p < n ? n : 0; i < np; ++i) col[i] = i == p ? 1.0 : 0.0;
   }
-  for (long j0 = 0; j0 < nrhs; j0 += 4) {
-    const long nc = std::min(4L, nrhs - j0);
-    for (long c = 0; c < 4; ++c) {
+  for (long j0 = 0; j0 < nrhs; j0 += 8) {
+    const long nc = std::min(8L, nrhs - j0), width = nc > 4 ? 8 : 4;
+    for (long c = 0; c < width; ++c) {
       double* y = Y + c * np;
       if (c < nc) {
         const double* b = B + (j0 + c) * ldb;
@@ -174,53 +262,8 @@ __attribute__((target("avx2,fma"))) void small_lu_solve_avx2(long n, const doubl
         std::fill(y, y + np, 0.0);
       }
     }
-    for (long i0 = 0; i0 < np; i0 += 4) {  // L y = P b
-      __m256d a0 = _mm256_load_pd(Y + i0), a1 = _mm256_load_pd(Y + np + i0);
-      __m256d a2 = _mm256_load_pd(Y + 2 * np + i0), a3 = _mm256_load_pd(Y + 3 * np + i0);
-      for (long p = 0; p < i0; ++p) {
-        const __m256d l = _mm256_load_pd(F + p * np + i0);
-        a0 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + p), a0);
-        a1 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + np + p), a1);
-        a2 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + 2 * np + p), a2);
-        a3 = _mm256_fnmadd_pd(l, _mm256_broadcast_sd(Y + 3 * np + p), a3);
-      }
-      transpose_4x4(a0, a1, a2, a3);  // a_r: row i0 + r of the 4 right-hand sides
-      a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0), a0, a1);
-      a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0), a0, a2);
-      a2 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 1), a1, a2);
-      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0), a0, a3);
-      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 1), a1, a3);
-      a3 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 3, i0 + 2), a2, a3);
-      transpose_4x4(a0, a1, a2, a3);
-      _mm256_store_pd(Y + i0, a0);
-      _mm256_store_pd(Y + np + i0, a1);
-      _mm256_store_pd(Y + 2 * np + i0, a2);
-      _mm256_store_pd(Y + 3 * np + i0, a3);
-    }
-    for (long i0 = np - 4; i0 >= 0; i0 -= 4) {  // U x = y
-      __m256d a0 = _mm256_load_pd(Y + i0), a1 = _mm256_load_pd(Y + np + i0);
-      __m256d a2 = _mm256_load_pd(Y + 2 * np + i0), a3 = _mm256_load_pd(Y + 3 * np + i0);
-      for (long p = i0 + 4; p < np; ++p) {
-        const __m256d u = _mm256_load_pd(F + p * np + i0);
-        a0 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + p), a0);
-        a1 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + np + p), a1);
-        a2 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + 2 * np + p), a2);
-        a3 = _mm256_fnmadd_pd(u, _mm256_broadcast_sd(Y + 3 * np + p), a3);
-      }
-      transpose_4x4(a0, a1, a2, a3);
-      a3 = _mm256_div_pd(a3, lu_entry(F, np, i0 + 3, i0 + 3));
-      a2 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 3), a3, a2), lu_entry(F, np, i0 + 2, i0 + 2));
-      a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 2), a2, a1);
-      a1 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 3), a3, a1), lu_entry(F, np, i0 + 1, i0 + 1));
-      a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 1), a1, a0);
-      a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 2), a2, a0);
-      a0 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 3), a3, a0), lu_entry(F, np, i0, i0));
-      transpose_4x4(a0, a1, a2, a3);
-      _mm256_store_pd(Y + i0, a0);
-      _mm256_store_pd(Y + np + i0, a1);
-      _mm256_store_pd(Y + 2 * np + i0, a2);
-      _mm256_store_pd(Y + 3 * np + i0, a3);
-    }
+    if (width == 8) lu_solve_packed<true>(F, np, Y);
+    else lu_solve_packed<false>(F, np, Y);
     for (long c = 0; c < nc; ++c) std::copy(Y + c * np, Y + c * np + n, X + (j0 + c) * ldx);
   }
 }

@@ -40,7 +40,7 @@ bool smith_lyapunov(const Mat& S, Mat& W, double& radius) {
     gemm(P, false, P, false, P2);
     P.swap(P2);
     const double p = P.norm();
-    if (!std::isfinite(p) || !W.allFinite()) return false;
+    if (!std::isfinite(p) || !all_finite(W)) return false;
     if (p * p <= std::numeric_limits<double>::epsilon()) {
       radius = std::pow(p, std::ldexp(1.0, -(j + 1)));
       return true;

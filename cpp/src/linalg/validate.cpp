@@ -26,7 +26,7 @@ void check_square(const Mat& A, const std::string& name) {
 }
 
 void check_finite(const Mat& A, const std::string& name) {
-  if (!A.allFinite()) {
+  if (!all_finite(A)) {
     long nan = 0;
     for (long i = 0; i < A.size(); ++i)
       if (!std::isfinite(A.data()[i])) ++nan;

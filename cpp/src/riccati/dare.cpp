@@ -121,7 +121,7 @@ double SdaIteration::step(double breakdown_cond) {
   A_.swap(t2_);
   symmetrize(G_);
   symmetrize(H_);
-  if (!A_.allFinite() || !G_.allFinite() || !H_.allFinite())
+  if (!all_finite(A_) || !all_finite(G_) || !all_finite(H_))
     throw Error(ErrorCode::kBreakdown, "doubling produced NaN or Inf (the iterates overflowed)");
   return cond;
 }

@@ -62,7 +62,7 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
   const double s = use_plus ? 1.0 : -1.0;
   Mat W = use_plus ? Mat(plus.solve(Lc - Mc)) : Mat(minus.solve(Lc + Mc));
   // eigenvalue of W: mu = (lambda - s) / (lambda + s); |lambda| < 1 <=> Re mu < 0.
-  if (!W.allFinite())  // the rcond test passed, yet the solve overflowed
+  if (!all_finite(W))  // the rcond test passed, yet the solve overflowed
     throw Error(ErrorCode::kBreakdown,
                 "the Cayley-transformed pencil overflowed (reciprocal condition of L " +
                     std::string(use_plus ? "+" : "-") + " M " + fmt(std::max(rp, rm)) + ")");

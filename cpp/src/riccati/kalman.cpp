@@ -111,7 +111,7 @@ KalmanResult dlqe_limiting(const Mat& A, const Mat& Qp, const Mat& C, const Mat&
     it.step(opt.breakdown_cond);
     res.iterations = k + 1;
     Mat next = filter_gain(it.H(), C, RN);
-    if (!next.allFinite()) break;
+    if (!all_finite(next)) break;
     change = (next - gain).norm() / std::max(next.norm(), 1e-300);
     gain.swap(next);
     if (k >= 1 && change <= gain_tol) break;

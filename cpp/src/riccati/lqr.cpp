@@ -20,7 +20,7 @@ LqrResult riccati_gain(const Mat& A, const Mat& B, const Mat& R, const Mat& S, c
   const Lu lu(W);
   res.K = B.cols() == 0 ? Mat(0, A.rows()) : Mat(lu.solve(rhs));
   const Mat closed = A - B * res.K;
-  if (!res.K.allFinite() || !closed.allFinite())
+  if (!all_finite(res.K) || !all_finite(closed))
     throw Error(ErrorCode::kNotVerified,
                 "the gain (R + B'XB)^-1 (B'XA + S') of the verified Riccati solution is not "
                 "finite: R + B'XB is singular or the products overflow (max |X_ij| = " +
@@ -40,7 +40,7 @@ LqrResult dare_and_gain(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, 
   DareResult solved = solve_dare(A, B, Q, R, S, opt);
   LqrResult res;
   const Eigen::VectorXcd& E = solved.closed_loop_eigenvalues;
-  if (E.size() == A.rows() && solved.gain.rows() == B.cols() && solved.gain.allFinite() &&
+  if (E.size() == A.rows() && solved.gain.rows() == B.cols() && all_finite(solved.gain) &&
       spectral_radius_of(E) < 1.0) {
     // The gain whose closed loop the solver verified, and that loop's eigenvalues from the
     // Schur form it already computed: no second solve, no second eigenvalue problem.
