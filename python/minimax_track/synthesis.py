@@ -1,5 +1,6 @@
 """The six-step minimax tracking design: ``design(plant, weights, ...) -> Design``."""
 
+import functools
 import warnings
 
 import numpy as np
@@ -110,20 +111,40 @@ class Design:
         self.weights = weights
         self.gamma = float(core.gamma)
         self.smallest_gamma = float(core.smallest_gamma) if core.smallest_gamma > 0 else None
-        for name in _MATRICES:
-            arr = np.array(getattr(core, name))
-            arr.setflags(write=False)
-            setattr(self, name, arr)
         self.filter_limiting = bool(core.filter_limiting)
-        self.gamma_log = [dict(gamma=t.gamma, feasible=t.feasible, failed=t.failed,
-                               value=t.value, detail=t.detail) for t in core.gamma_log]
-        self.report = {c.name: dict(value=c.value, limit=c.limit, ok=c.ok,
-                                    description=c.description) for c in core.report}
-        names = list(core.augmented_names)
-        self.marginal_modes = [
-            dict(eigenvalue=md.eigenvalue, kind=md.kind,
-                 states=[names[i] for i in np.flatnonzero(np.asarray(md.direction) > 0.1)])
-            for md in core.marginal_modes]
+
+    # The matrices, the log and the report are read from the core on first use (all of them
+    # cost ~70 us, 3 % of the quadrotor's design; a parameter study reads a few).
+    def __getattr__(self, name):
+        if name in _MATRICES:
+            arr = np.array(getattr(self._core, name))
+            arr.setflags(write=False)
+            self.__dict__[name] = arr
+            return arr
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(_MATRICES))
+
+    @functools.cached_property
+    def gamma_log(self):
+        """Every gamma tried (list of dict, see the class)."""
+        return [dict(gamma=t.gamma, feasible=t.feasible, failed=t.failed, value=t.value,
+                     detail=t.detail) for t in self._core.gamma_log]
+
+    @functools.cached_property
+    def report(self):
+        """Every check: name -> dict(value, limit, ok, description)."""
+        return {c.name: dict(value=c.value, limit=c.limit, ok=c.ok, description=c.description)
+                for c in self._core.report}
+
+    @functools.cached_property
+    def marginal_modes(self):
+        """Filter modes on the unit circle (list of dict, see the class)."""
+        names = list(self._core.augmented_names)
+        return [dict(eigenvalue=md.eigenvalue, kind=md.kind,
+                     states=[names[i] for i in np.flatnonzero(np.asarray(md.direction) > 0.1)])
+                for md in self._core.marginal_modes]
 
     @property
     def estimator_radius(self):
