@@ -10,6 +10,7 @@
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/factorizations.hpp"
+#include "minimax_track/linalg/stability.hpp"
 
 namespace mt {
 
@@ -86,13 +87,17 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
     return fail(GammaFailure::kHessian, hmin,
                 "gamma^2 Rd - Bd' P Bd not positive definite: lambda_min / (gamma^2 ||Rd||) = " +
                     fmt(hmin));
-  // (4) phi2 = phi - B Kx2 stable with the control alone
+  // (4) phi2 = phi - B Kx2 stable with the control alone, with a margin that rounding cannot
+  // fake (as (1)): a Lyapunov certificate, by Smith's doubling when that suffices (then the
+  // radius is its upper bound from the powers, no eigenvalue problem: 10 us instead of 14
+  // at n = 14 in every trial).
   Mat W = Mat::Identity(n, n) + M * P;
   Mat Kx2 = Cholesky(Ru).solve(B.transpose() * P * Lu(W).solve(phi));
-  const double rho2 = t.phi2_radius = spectral_radius(phi - B * Kx2);
-  set_margin(GammaFailure::kPhi2Stable, 1.0 - rho2);
-  if (!(rho2 < 1.0))
-    return fail(GammaFailure::kPhi2Stable, rho2, "phi - B Kx2 not stable: spectral radius " + fmt(rho2));
+  const StabilityCheck phi2 = check_stable(phi - B * Kx2);
+  set_margin(GammaFailure::kPhi2Stable, 1.0 - phi2.radius);
+  if (!phi2.stable)
+    return fail(GammaFailure::kPhi2Stable, phi2.radius,
+                "phi - B Kx2 not stable with a rounding margin: " + phi2.describe());
   t.feasible = true;
   t.value = hmin;
   if (Pout) *Pout = P;

@@ -12,13 +12,6 @@ namespace mt {
 
 namespace {
 
-// rho(phi - B Kx2) as the trial that gave D.Kx2 measured it (the same matrix), else anew.
-double phi2_radius_of_trial(const Plant& pl, const Design& D) {
-  for (auto t = D.gamma_log.rbegin(); t != D.gamma_log.rend(); ++t)
-    if (t->feasible && t->gamma == D.gamma && !std::isnan(t->phi2_radius)) return t->phi2_radius;
-  return spectral_radius(D.phi - pl.B * D.Kx2);
-}
-
 // Relative residual ||X - Y|| / max(||Y||, 1).
 double rel(const Mat& X, const Mat& Y) { return (X - Y).norm() / std::max(Y.norm(), 1.0); }
 
@@ -37,7 +30,8 @@ void verify_design(const Plant& pl, const Weights& w, const DesignOptions& opt, 
   double rho_game = spectral_radius(IPM.transpose().partialPivLu().solve(D.phi));
   D.add(CheckName::kGameRadius, rho_game, 1.0, rho_game < 1.0,
         "spectral radius of the game loop (I + M P)^-1 phi");
-  double rho2 = phi2_radius_of_trial(pl, D);
+  // (exact here: the search's trials certified phi2 stable, their radius a bound)
+  double rho2 = spectral_radius(D.phi - pl.B * D.Kx2);
   D.add(CheckName::kPhi2Radius, rho2, 1.0, rho2 < 1.0, "spectral radius of phi2 = phi - B Kx2");
   // The minimax guarantee itself (certificate.hpp): l2 gain of phi2 from Rd^(1/2) dd to z.
   double l2 = INFINITY;

@@ -8,6 +8,7 @@
 #include "minimax_track/design/design.hpp"
 #include "minimax_track/design/gamma_search.hpp"
 #include "minimax_track/design/minimax_tracker.hpp"
+#include "minimax_track/linalg/stability.hpp"
 
 using mt::Mat;
 
@@ -45,8 +46,12 @@ MT_TEST_MAIN {
   CHECK((rhs - P).norm() <= opt.dare.residual_tol * std::max(P.norm(), 1.0));
   // Condition (3): the disturbance player's Hessian is positive definite above the limit.
   CHECK(mt::hessian_min_eig(P, D.Bd, w.Rd, gs.gamma) > opt.tol.definite);
-  // Condition (4): phi - B Kx2 is stable.
-  CHECK(mt::spectral_radius(D.phi - p.B * Kx2) < 1.0);
+  // Condition (4): phi - B Kx2 is stable, certified (a Lyapunov certificate); the trial's
+  // margin is 1 - an upper bound on the radius (rounding of the two radii: 1e-14).
+  const double rho2 = mt::spectral_radius(D.phi - p.B * Kx2);
+  CHECK(rho2 < 1.0 && mt::check_stable(D.phi - p.B * Kx2).stable);
+  const double m4 = at.margin(mt::GammaFailure::kPhi2Stable);
+  CHECK(m4 > 0.0 && m4 <= 1.0 - rho2 + 1e-14);
 
   // A gamma far below the smallest is infeasible, and the failure has its string form.
   const mt::GammaTrial low = mt::evaluate_gamma(D.phi, p.B, D.Bd, D.Q, w.Ru, w.Rd, 1e-3 * gs.gamma, opt);

@@ -39,11 +39,11 @@ struct GammaTrial {
   /// decided: the gamma search re-checks such a trial when it bounds the result.
   bool stopped_early = false;
   int doublings = 0;  ///< the MDARE's doublings, when it converged
-  double phi2_radius = NAN;  ///< rho(phi - B Kx2), when condition (4) was reached
   /// Margin of each condition (index: GammaFailure - 1; > 0 where it holds), NaN where it was
   /// not reached or not measurable. What the search interpolates (gamma_search.hpp):
   /// (1) 1 - rho((I + M P)^-1 phi), (2) lambda_min/|lambda|_max(P) + tol.solution_psd,
-  /// (3) gamma^2 / lambda_max(Rd^-1/2 Bd' P Bd Rd^-1/2) - 1, (4) 1 - rho(phi - B Kx2).
+  /// (3) gamma^2 / lambda_max(Rd^-1/2 Bd' P Bd Rd^-1/2) - 1, (4) 1 - rho(phi - B Kx2) (rho or the
+  /// upper bound of check_stable's certificate).
   std::array<double, 4> margins{{NAN, NAN, NAN, NAN}};
   /// The margin of `condition` (kNone: NaN).
   double margin(GammaFailure condition) const {
