@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -24,11 +25,19 @@ void check_filter_inputs(const Mat& A, const Mat& C, const Mat& RN) {
   check_pd(RN, "RN");
 }
 
-// Filter gain P C' (C P C' + RN)^-1 and the innovation covariance solve.
+// Filter gain P C' S^-1 = (S^-1 C P)' with the innovation covariance S = C P C' + RN (P and S
+// symmetric): the products and the LU solve in the small kernels or the BLAS (blas.hpp). By
+// Eigen's LDLT and products it was 80 K instructions per doubling of the limiting filter
+// (the quadrotor's 17 states, 14 outputs), more than the doubling itself.
 Mat filter_gain(const Mat& P, const Mat& C, const Mat& RN) {
-  Mat S = C * P * C.transpose() + RN;
-  Mat PCt = P * C.transpose();
-  return ldlt_solve_rhs_transposed(S, PCt).transpose();
+  Mat CP, S, Y;
+  gemm(C, false, P, false, CP);
+  gemm(CP, false, C, true, S);
+  S += RN;
+  LuFactor lu;
+  lu.compute(S);
+  lu.solve(CP, Y);
+  return Y.transpose();
 }
 
 }  // namespace
