@@ -138,6 +138,8 @@ def as_real_array(value, name, what):
 def as_matrix(value, name, *, allow_none=False, row=False):
     """A 2-D float64 array (a copy); scalars become 1 x 1, 1-D arrays become columns, or
     rows with ``row=True`` (python-control's reading of a 1-D C-like argument: one output)."""
+    if type(value) is np.ndarray and value.ndim == 2 and value.dtype == np.float64:
+        return np.array(value, order="C")  # the common case: what the steps below give
     if value is None:
         if allow_none:
             return np.zeros((0, 0))

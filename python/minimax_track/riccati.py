@@ -18,6 +18,7 @@ are 1 x 1; a 1-D array is a row for C (one output), as in python-control, and a 
 B, G, N and S (one input). :func:`solve_dare` gives the solver's figures.
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -46,7 +47,7 @@ def _options(max_iter=None, tol=None, residual_tol=None, method="auto"):
 def _warn_if_ill_conditioned(res, what):
     if res.condition > CONDITION_WARNING:
         warnings.warn(f"{what} is ill conditioned: relative condition number {res.condition:.3g}, "
-                      f"so about {max(0.0, 16 - np.log10(res.condition)):.0f} digits of the "
+                      f"so about {max(0.0, 16 - math.log10(res.condition)):.0f} digits of the "
                       "solution are reliable", IllConditionedWarning, stacklevel=3)
 
 
