@@ -125,7 +125,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   bool likely_peak = opt.riccati_test;
   for (double h : {-kProbe, kProbe}) {
     const double w = std::clamp(w_peak + h, 0.0, kPi), level = (1.0 + 2.0 * opt.rtol) * lb;
-    if (G.sigma_max_above(w, level) > level) likely_peak = false;
+    if (likely_peak && G.sigma_max_above(w, level) > level) likely_peak = false;
   }
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).

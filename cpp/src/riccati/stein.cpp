@@ -111,8 +111,10 @@ SteinSolver::PairLu SteinSolver::factor_blocks(std::size_t bi, std::size_t bj) c
                      T_.block(b.start, b.start, b.size, b.size));
 }
 
-SteinSolver::PairLu SteinSolver::pair(std::size_t bi, std::size_t bj) const {
-  return pair_lu_.empty() ? factor_blocks(bi, bj) : pair_lu_[bi * blocks_.size() + bj];
+const SteinSolver::PairLu& SteinSolver::pair(std::size_t bi, std::size_t bj,
+                                             PairLu& scratch) const {
+  if (pair_lu_.empty()) return scratch = factor_blocks(bi, bj);
+  return pair_lu_[bi * blocks_.size() + bj];  // (by reference: 168 bytes per block pair)
 }
 
 SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
@@ -265,6 +267,7 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
   // solved block updating the rows below in place.
   const long r0 = blocks_[a0].start, r1 = end_of(a1), m = r1 - r0, c0 = blocks_[b0].start;
   Mat acc(m, 2);
+  PairLu scratch;
   for (std::size_t j = b0; j < b1; ++j) {
     const long c = blocks_[j].start, q = blocks_[j].size;
     if (c > c0) {
@@ -284,7 +287,7 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
     const Small Tjj = T_.block(c, c, q, q);
     for (std::size_t i = a0; i < a1; ++i) {
       const long r = blocks_[i].start, p = blocks_[i].size;
-      const Small Z = solve_pair(pair(i, j), Y.block(r, c, p, q), /*transposed=*/false);
+      const Small Z = solve_pair(pair(i, j, scratch), Y.block(r, c, p, q), /*transposed=*/false);
       Y.block(r, c, p, q) = Z;
       const long rest = r1 - r - p;
       if (rest > 0) {  // the rows below: Y_j(r+p:r1, :) -= T'(r+p:r1, r:r+p) Z T_jj
@@ -305,6 +308,7 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
   // then by row blocks of the upper quasi-triangular T_aa from the bottom.
   const long r0 = blocks_[a0].start, r1 = end_of(a1), m = r1 - r0, c1 = end_of(b1);
   Mat acc(m, 2);
+  PairLu scratch;
   for (std::size_t j = b1; j-- > b0;) {
     const long c = blocks_[j].start, q = blocks_[j].size;
     if (c + q < c1) {
@@ -324,7 +328,7 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
     for (std::size_t i = a1; i-- > a0;) {
       const long r = blocks_[i].start, p = blocks_[i].size;
       // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
-      const Small W = solve_pair(pair(i, j), Z.block(r, c, p, q), /*transposed=*/true);
+      const Small W = solve_pair(pair(i, j, scratch), Z.block(r, c, p, q), /*transposed=*/true);
       Z.block(r, c, p, q) = W;
       if (r > r0) {  // the rows above: Z_j(r0:r, :) -= T(r0:r, r:r+p) W T_jj'
         const Small WT = W * Tjj_t;

@@ -62,7 +62,8 @@ class SteinSolver {
   /// Y of the pair's system for the right-hand side R (transposed: of its transpose).
   static Small solve_pair(const PairLu& f, const Small& R, bool transposed);
   PairLu factor_blocks(std::size_t i, std::size_t j) const;
-  PairLu pair(std::size_t i, std::size_t j) const;  // kept, or factored now
+  // The pair's factors: the kept ones, or factored now into scratch.
+  const PairLu& pair(std::size_t i, std::size_t j, PairLu& scratch) const;
   // The equations on the rows of blocks [a0, a1) and the columns of blocks [b0, b1) of Y,
   // in place (the right-hand side there already holds the solved parts' terms): split in
   // halves with gemm updates down to kSweepRows (stein.cpp), then swept block by block.
