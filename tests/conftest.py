@@ -14,6 +14,14 @@ def default_weights(plant, q2=10.0, rd=1.0):
 
 
 @pytest.fixture
+def restore_blas():
+    """The run-time BLAS as it was before the test (which may switch it)."""
+    before = mt.build_info()["blas"]
+    yield
+    mt.use_blas(before["library"] or "eigen", min_size=before["min_size"] or mt.blas.MIN_SIZE)
+
+
+@pytest.fixture
 def plant():
     return random_plant(1)
 

@@ -17,13 +17,6 @@ HAVE_OPENBLAS = blas._scipy_openblas() is not None
 needs_openblas = pytest.mark.skipif(not HAVE_OPENBLAS, reason="scipy-openblas32 not installed")
 
 
-@pytest.fixture
-def restore_blas():
-    before = mt.build_info()["blas"]
-    yield
-    mt.use_blas(before["library"] or "eigen", min_size=before["min_size"] or blas.MIN_SIZE)
-
-
 def test_build_info_names_compiler_eigen_simd_and_blas():
     info = mt.build_info()
     assert info["compiler"] and info["eigen"].startswith("3.")

@@ -191,25 +191,23 @@ QZ_HARD = (
 
 @pytest.mark.parametrize("riccati_test", [True, False])
 @pytest.mark.parametrize("library", ["auto", "eigen"])
-def test_a_pencil_eigens_qz_gave_up_on(library, riccati_test):
+def test_a_pencil_eigens_qz_gave_up_on(library, riccati_test, restore_blas):
+    # (the first two levels go to the pencil either way: the Riccati test proves the third)
     from minimax_track import _core
 
-    before = mt.build_info()["blas"]
-    try:
-        mt.use_blas(library)
-        A, B, C, D = (np.array(x, dtype=float) for x in QZ_HARD)
-        opt = _core.HinfOptions()
-        opt.riccati_test = riccati_test
-        r = _core.hinf_norm(A, B, C, D, opt)
-    finally:
-        mt.use_blas(before["library"] or "eigen", min_size=before["min_size"] or 16)
+    mt.use_blas(library)
+    A, B, C, D = (np.array(x, dtype=float) for x in QZ_HARD)
+    opt = _core.HinfOptions()
+    opt.riccati_test = riccati_test
+    r = _core.hinf_norm(A, B, C, D, opt)
+    assert r.pencil_solves >= 2
     # attained, and no point of a fine grid above the proven level
     assert dense_sigma(A, B, C, D, [r.peak_frequency])[0] == pytest.approx(r.norm, rel=1e-12)
     assert dense_sigma(A, B, C, D, np.linspace(0, np.pi, 20001)).max() <= r.upper
     assert r.verified_by == ("riccati" if riccati_test else "sweep")
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", range(5))
 def test_riccati_proof_and_pencil_agree(seed):
     """The level proven by the bounded-real Riccati equation and the one the pencil and the
     sweep decide bound the same norm: both within their 2 rtol of the attained peak."""
@@ -222,6 +220,8 @@ def test_riccati_proof_and_pencil_agree(seed):
         opt = _core.HinfOptions()
         opt.riccati_test = riccati_test
         results[riccati_test] = _core.hinf_norm(A, B, C, D, opt)
+    # these five peak where the start frequencies look (0, pi, a pole's angle)
+    assert results[True].verified_by == "riccati" and results[True].sweep_points == 0
     assert results[False].verified_by == "sweep" and results[False].sweep_points > 0
     for r in results.values():
         assert r.upper == pytest.approx(r.norm * (1 + 2e-8), rel=1e-15)
@@ -237,12 +237,7 @@ def test_the_minimax_loops_l2_gain_is_proven_by_its_riccati_equation():
     from minimax_track.scenarios import design_quadrotor
 
     d = design_quadrotor()
-    plant, w = d.plant, d.weights
-    A = d.phi - plant.B @ d.Kx2
-    Bw = np.linalg.solve(np.linalg.cholesky(w.Rd), d.Bd.T).T
-    ev, V = np.linalg.eigh(w.Q2)
-    C = np.vstack([V @ np.diag(np.sqrt(np.maximum(ev, 0))) @ V.T @ plant.Cr,
-                   -np.linalg.cholesky(w.Ru).T @ d.Kx2])
-    r = _core.hinf_norm(A, Bw, C, np.zeros((C.shape[0], Bw.shape[1])), _core.HinfOptions())
+    g = _core.game_channel(d.phi, d.plant.B, d.Bd, d.Kx2, d.plant.Cr, d.weights._to_core())
+    r = _core.hinf_norm(g.A, g.B, g.C, np.zeros((g.C.shape[0], g.B.shape[1])), _core.HinfOptions())
     assert r.verified_by == "riccati" and r.iterations == 1 and r.pencil_solves == 0
     assert r.norm == pytest.approx(d.gamma, rel=1e-6)

@@ -2,8 +2,9 @@
 
 ``hinf_norm(sys) -> gpeak, fpeak`` follows ``control.linfnorm``: the largest singular value
 of ``G(e^{jw}) = C (e^{jw} I - A)^-1 B + D`` over frequency and the frequency where it
-peaks. The C++ core computes it by the level-set method on the symplectic pencil and
-verifies it on an independent frequency sweep before it returns.
+peaks. The C++ core computes it by the level-set method on the symplectic pencil; the final
+level is proven by a verified solution of its bounded-real Riccati equation or, where that
+test does not apply, by the pencil and an independent frequency sweep.
 """
 
 import numpy as np
@@ -84,13 +85,15 @@ def hinf_norm(sys, *, dt=None, rtol=1e-8, max_iter=None):
 
 
 def hinf_norm_result(sys, *, dt=None, rtol=1e-8, max_iter=None, state_names=None):
-    """The core's full result of :func:`hinf_norm` (``norm``, ``upper``, ``peak_frequency``
-    in rad/sample, ``input_direction``, ``output_direction``, ``iterations``,
-    ``pencil_solves``, ``verified_by`` (``"riccati"``: the level ``upper`` has a verified
-    stabilising bounded-real Riccati solution; ``"sweep"``: the pencil found no crossing
-    there and a frequency sweep confirmed it), ``sweep_max``, ``removed_modes``) and the system's dt (True: none). ``state_names`` (n strings) name
-    the states in the error about a mode the system sees (default: the system's own
-    labels, else x<i>)."""
+    """The core's full result of :func:`hinf_norm` and the system's dt (True: none).
+
+    The result has ``norm``, ``upper``, ``peak_frequency`` in rad/sample,
+    ``input_direction``, ``output_direction``, ``iterations``, ``pencil_solves``,
+    ``verified_by`` (``"riccati"``: the level ``upper`` has a verified stabilising
+    bounded-real Riccati solution; ``"sweep"``: the pencil found no crossing there and a
+    frequency sweep confirmed it), ``sweep_max`` and ``removed_modes``. ``state_names`` (n
+    strings) name the states in the error about a mode the system sees (default: the
+    system's own labels, else x<i>)."""
     A, B, C, D, sys_dt, names = _discrete_statespace(sys, dt)
     if state_names is not None:
         names = list(state_names)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <limits>
 
 #include "minimax_track/analysis/circle_split.hpp"
 #include "minimax_track/analysis/level_set.hpp"
@@ -11,7 +10,6 @@
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
-#include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 
 namespace mt {
@@ -27,9 +25,10 @@ constexpr int kSweepMin = 64;
 // Golden-section steps that shrink a sweep interval to ~1e-13 of itself (0.618^60).
 constexpr int kGoldenSteps = 60;
 constexpr double kResonant = 0.2;
-// The Riccati test's residual, relative to rtol: the residual is X's backward error (X
-// solves the equation with H moved by it), a hundredth of the level's margin 2 rtol.
+// The Riccati test's backward error in H, relative to rtol: a hundredth of the level's margin
+// 2 rtol. Below kSmallestResidual (rtol < 1e-11) rounding alone exceeds it: no test.
 constexpr double kCertificateResidual = 1e-2;
+constexpr double kSmallestResidual = 1e-13;
 // Offset of the two probes beside the start's best (rad/sample).
 constexpr double kProbe = 1e-5;
 
@@ -122,7 +121,9 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   // is a local maximum to kProbe (it often is the peak: 0, pi, a lightly damped pole, the
   // flat response of a minimax loop), later when the last step of the iteration raised the
   // bound by less than sqrt(2 rtol) (the next is then within rtol: quadratic convergence).
-  bool likely_peak = opt.riccati_test;
+  const double certificate_residual = kCertificateResidual * opt.rtol;
+  const bool riccati_test = opt.riccati_test && certificate_residual >= kSmallestResidual;
+  bool likely_peak = riccati_test;
   for (double h : {-kProbe, kProbe}) {
     const double w = std::clamp(w_peak + h, 0.0, kPi), level = (1.0 + 2.0 * opt.rtol) * lb;
     if (likely_peak && G.sigma_max_above(w, level) > level) likely_peak = false;
@@ -140,6 +141,8 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   const double d_level =
       D.size() > 0 ? (1.0 + 2.0 * opt.rtol) * singular_values(D)(0) : 0.0;
   const double floor = std::max(zero_level, d_level);
+  // The level the iteration tests next, and that a result is proven below.
+  auto level_above = [&] { return std::max((1.0 + 2.0 * opt.rtol) * lb, floor); };
 
   // The result: lb attained at w_peak, and a level proven to bound the norm.
   auto result = [&](double upper, const char* verified_by) {
@@ -155,12 +158,12 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     while (out.iterations < opt.max_iter * (attempt + 1)) {
       check_cancelled();
       ++out.iterations;
-      const double gamma = std::max((1.0 + 2.0 * opt.rtol) * lb, floor);
+      const double gamma = level_above();
       if (gamma == 0.0 || A.rows() == 0) { converged = true; break; }
       const LevelSet level = level_set(A, B, C, D, gamma);
       // The Riccati test first (a verified stabilising solution proves no crossing: the
       // level bounds the norm, no sweep needed); the pencil's crossings when it fails.
-      if (likely_peak && no_crossing_certified(level, kCertificateResidual * opt.rtol))
+      if (likely_peak && no_crossing_certified(level, certificate_residual))
         return result(gamma, "riccati");
       ++out.pencil_solves;
       const std::vector<double> w = crossings(level);
@@ -170,7 +173,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
         if (s > best) best = s, w_best = mid;
       }
       if (best <= gamma) { converged = true; break; }  // no crossing left (or only false ones)
-      likely_peak = opt.riccati_test && best - lb < std::sqrt(2.0 * opt.rtol) * lb;
+      likely_peak = riccati_test && best - lb < std::sqrt(2.0 * opt.rtol) * lb;
       lb = best, w_peak = w_best;
     }
     if (!converged)
@@ -187,8 +190,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     }
     out.sweep_max = smax;
     out.sweep_points = int(sweep.size());
-    if (smax <= std::max((1.0 + 2.0 * opt.rtol) * lb, floor))
-      return result(std::max((1.0 + 2.0 * opt.rtol) * lb, floor), "sweep");
+    if (smax <= level_above()) return result(level_above(), "sweep");
     // The sweep found more: climb to the top of its peak (golden section on the sweep's
     // spacing around it) and iterate once more from there.
     double a = std::max(0.0, w_smax - kPi / kSweepMin), b = std::min(kPi, w_smax + kPi / kSweepMin);

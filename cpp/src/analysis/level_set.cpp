@@ -5,9 +5,11 @@
 #include <complex>
 #include <limits>
 
+#include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/factorizations.hpp"
+#include "minimax_track/linalg/validate.hpp"
 #include "minimax_track/riccati/dare.hpp"
 
 namespace mt {
@@ -40,11 +42,12 @@ LevelSet level_set(const Mat& A, const Mat& B0, const Mat& C0, const Mat& D0, do
   if (!llt.ok())
     throw Error(ErrorCode::kBreakdown, "hinf_norm: gamma^2 I - D'D is not positive definite "
                                        "at gamma = " + fmt(gamma));
-  const Mat RDC = llt.solve(D.transpose() * C), RB = llt.solve(B.transpose());
+  const Mat RDC = llt.solve(D.transpose() * C);
   LevelSet s;
   s.gamma = gamma;
   s.Ab = A + B * RDC;
-  s.G = B * RB;
+  s.Bn = llt.solve_lower_rhs_transposed(B).transpose();  // B L'^-1 with R = L L'
+  s.G = s.Bn * s.Bn.transpose();                          // B R^-1 B'
   s.H = C.transpose() * C + (C.transpose() * D) * RDC;
   // Symmetric to rounding; exactly so for the Riccati test's input checks.
   s.G = 0.5 * (s.G + s.G.transpose()).eval();
@@ -84,15 +87,26 @@ std::vector<double> crossings(const LevelSet& level) {
 bool no_crossing_certified(const LevelSet& level, double residual_tol) {
   DareOptions opt;
   opt.max_iter = kCertificateDoublings;
-  opt.residual_tol = residual_tol;
+  opt.residual_tol = 1.0;  // decided below, as a backward error in H alone
+  DareResult r;
   try {
     // The doubling form of the bounded-real equation: its G is the pencil's -G.
-    solve_dare_sda(level.Ab, -level.G, level.H, opt);
-    return true;
+    r = solve_dare_sda(level.Ab, -level.G, level.H, opt);
   } catch (const Error& e) {
-    if (e.code() == ErrorCode::kCancelled) throw;
+    if (e.code() == ErrorCode::kCancelled || is_input_error(e.code())) throw;
     return false;  // no stabilising solution found: the pencil decides
   }
+  // dare_residual is relative to ||H|| + ||T|| (T the equation's right-hand side term, which
+  // is X - H - residual, so at most 2 ||H|| + ||X|| with it): X solves the equation with H
+  // moved by at most residual_tol ||H||.
+  const double hn = level.H.norm();
+  if (!(r.residual * (2.0 * hn + r.X.norm()) <= residual_tol * hn)) return false;
+  // The bounded-real lemma's conditions on that solution, necessary at a level above the
+  // norm: X >= 0 and gamma^2 I - D'D - B'XB > 0 (here I - Bn' X Bn).
+  if (!(min_eig_relative(r.X) >= -Tolerances{}.solution_psd)) return false;
+  Mat S = -(level.Bn.transpose() * r.X * level.Bn);
+  S.diagonal().array() += 1.0;
+  return Cholesky(0.5 * (S + S.transpose())).ok();
 }
 
 }  // namespace mt

@@ -93,7 +93,13 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   // at n = 14 in every trial).
   Mat W = Mat::Identity(n, n) + M * P;
   Mat Kx2 = Cholesky(Ru).solve(B.transpose() * P * Lu(W).solve(phi));
-  const StabilityCheck phi2 = check_stable(phi - B * Kx2);
+  StabilityCheck phi2;
+  try {
+    phi2 = check_stable(phi - B * Kx2);
+  } catch (const Error& e) {  // no Schur form (or not finite): the trial fails, the search goes on
+    if (e.code() == ErrorCode::kCancelled) throw;
+    return fail(GammaFailure::kPhi2Stable, INFINITY, std::string("phi - B Kx2: ") + e.what());
+  }
   set_margin(GammaFailure::kPhi2Stable, 1.0 - phi2.radius);
   if (!phi2.stable)
     return fail(GammaFailure::kPhi2Stable, phi2.radius,

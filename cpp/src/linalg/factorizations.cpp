@@ -60,8 +60,4 @@ Mat Cholesky::upper_times(const Mat& X) const { return llt_.matrixU() * X; }
 
 Mat ldlt_solve(const Mat& A, const Mat& B) { return A.ldlt().solve(B); }
 
-RowMat ldlt_solve_rhs_transposed(const Mat& A, const Mat& B) {
-  return A.ldlt().solve(B.transpose());
-}
-
 }  // namespace mt

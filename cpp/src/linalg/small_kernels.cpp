@@ -162,13 +162,15 @@ __attribute__((target("avx2,fma"), always_inline)) inline void lower_triangle(
 __attribute__((target("avx2,fma"), always_inline)) inline void upper_triangle(
     const double* F, long np, long i0, __m256d& a0, __m256d& a1, __m256d& a2, __m256d& a3) {
   transpose_4x4(a0, a1, a2, a3);
-  a3 = _mm256_div_pd(a3, lu_entry(F, np, i0 + 3, i0 + 3));
-  a2 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 2, i0 + 3), a3, a2), lu_entry(F, np, i0 + 2, i0 + 2));
-  a1 = _mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 2), a2, a1);
-  a1 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0 + 1, i0 + 3), a3, a1), lu_entry(F, np, i0 + 1, i0 + 1));
-  a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 1), a1, a0);
-  a0 = _mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 2), a2, a0);
-  a0 = _mm256_div_pd(_mm256_fnmadd_pd(lu_entry(F, np, i0, i0 + 3), a3, a0), lu_entry(F, np, i0, i0));
+#define MT_U(i, j) lu_entry(F, np, i0 + (i), i0 + (j))
+  a3 = _mm256_div_pd(a3, MT_U(3, 3));
+  a2 = _mm256_div_pd(_mm256_fnmadd_pd(MT_U(2, 3), a3, a2), MT_U(2, 2));
+  a1 = _mm256_fnmadd_pd(MT_U(1, 2), a2, a1);
+  a1 = _mm256_div_pd(_mm256_fnmadd_pd(MT_U(1, 3), a3, a1), MT_U(1, 1));
+  a0 = _mm256_fnmadd_pd(MT_U(0, 1), a1, a0);
+  a0 = _mm256_fnmadd_pd(MT_U(0, 2), a2, a0);
+  a0 = _mm256_div_pd(_mm256_fnmadd_pd(MT_U(0, 3), a3, a0), MT_U(0, 0));
+#undef MT_U
   transpose_4x4(a0, a1, a2, a3);
 }
 

@@ -136,9 +136,13 @@ MT_TEST_MAIN {
       const mt::LevelSet above = mt::level_set(A, B, C, D, norm * (1 + 1e-6));
       CHECK(mt::no_crossing_certified(above, 1e-10));
       CHECK(mt::crossings(above).empty());
-      const mt::LevelSet below = mt::level_set(A, B, C, D, norm * (1 - 1e-4));
-      CHECK(!mt::no_crossing_certified(below, 1e-10));
-      CHECK(!mt::crossings(below).empty());
+      // ... and just below the peak, where the two crossings are close (their distance
+      // ~ sqrt(1 - level / norm)): still no stabilising solution.
+      for (double below_by : {1e-4, 1e-7, 5e-8}) {
+        const mt::LevelSet below = mt::level_set(A, B, C, D, norm * (1 - below_by));
+        CHECK(!mt::no_crossing_certified(below, 1e-10));
+        CHECK(!mt::crossings(below).empty());
+      }
     }
   }
   // Random MIMO systems with D, against the dense sweep; each result names its proof: the

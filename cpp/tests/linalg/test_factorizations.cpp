@@ -89,7 +89,6 @@ MT_TEST_MAIN {
   // either sign).
   const Mat Yw = mt::ldlt_solve(W, B);
   CHECK((W * Yw - B).norm() <= kFactorTol * W.norm() * Yw.norm());
-  CHECK((mt::ldlt_solve_rhs_transposed(W, Bt) - Yw).norm() <= wforward * Yw.norm());
   CHECK((mt::ldlt_solve(-W, B) + Yw).norm() <= wforward * Yw.norm());
   return mt_test::report();
 }

@@ -5,10 +5,12 @@
 // (analysis/level_set.hpp), so the midpoints of the crossing frequencies raise a lower bound
 // quadratically until no crossing is left at (1 + 2 rtol) times it.
 //
-// Each level is first tested by its bounded-real Riccati equation: a verified stabilising
-// solution proves there is no crossing, so the level bounds the norm (no sweep needed).
-// Only when that test fails are the pencil's eigenvalues computed (QZ, ~2-4x the cost of the
-// doubling at n = 14), and a result decided by the pencil is verified on a frequency sweep.
+// A level likely to have no crossing (the start's best a local maximum, or the iteration
+// nearly converged) is first tested by its bounded-real Riccati equation: a verified
+// stabilising solution proves there is no crossing, so the level bounds the norm (no sweep
+// needed). Otherwise, or when that test fails, the pencil's eigenvalues decide (QZ, ~2-4x the
+// cost of the doubling at n = 14), and a result decided by the pencil is verified on a
+// frequency sweep.
 #pragma once
 
 #include <string>
@@ -26,8 +28,9 @@ struct HinfOptions {
   /// Relative threshold below which a channel's part on or outside the unit circle counts
   /// as vanishing (its Markov parameters are rounding; analysis/circle_split.hpp).
   double rank_tol = 1e-8;
-  /// Test levels by their Riccati equation before the pencil (false: the pencil and the
-  /// sweep decide every level, for comparisons).
+  /// Test likely levels by their Riccati equation before the pencil (false: the pencil and
+  /// the sweep decide every level, for comparisons). Off by itself for rtol < 1e-11, where
+  /// rounding exceeds the test's backward error (1e-2 rtol).
   bool riccati_test = true;
   std::vector<std::string> state_names;  ///< for messages (x<i> where absent)
   Tolerances tol;  ///< tol.circle: |lambda| >= 1 - tol.circle counts as on or outside the circle
@@ -42,12 +45,12 @@ struct HinfNorm {
   double peak_frequency = 0.0;  ///< w_peak, rad/sample in [0, pi]
   CVec input_direction;         ///< m: unit right singular vector of G(e^{j w_peak})
   CVec output_direction;        ///< p: unit left singular vector
-  int iterations = 0;           ///< levels tested (each by the Riccati test, then the pencil)
-  int pencil_solves = 0;        ///< levels where the Riccati test failed: pencil eigenvalues
+  int iterations = 0;           ///< levels tested (by the Riccati test or the pencil, or both)
+  int pencil_solves = 0;        ///< levels whose pencil eigenvalues were computed
   /// "riccati": the level `upper` has a verified stabilising bounded-real Riccati solution;
   /// "sweep": the pencil found no crossing there and no sweep point exceeds it.
   std::string verified_by;
-  double sweep_max = 0.0;       ///< largest sigma_max on the verification sweep (0: none run)
+  double sweep_max = 0.0;       ///< largest sigma_max on the last verification sweep (0: none)
   int sweep_points = 0;
   int removed_modes = 0;        ///< modes on or outside the circle, unseen and removed
 };

@@ -28,6 +28,7 @@ namespace mt {
 struct LevelSet {
   double gamma = 0.0;
   Mat Ab, G, H;  ///< n x n each; G, H symmetric positive semidefinite
+  Mat Bn;        ///< n x m: B~ R^-1/2 (a Cholesky factor), G = Bn Bn'
 };
 
 /// Preconditions: shapes as in hinf_norm, finite, gamma > sigma_max(D) (else
@@ -39,11 +40,13 @@ LevelSet level_set(const Mat& A, const Mat& B, const Mat& C, const Mat& D, doubl
 /// when QZ fails.
 std::vector<double> crossings(const LevelSet& level);
 
-/// True when the bounded-real equation has a verified stabilising solution (solve_dare_sda:
-/// relative residual <= residual_tol, closed loop stable with a rounding margin), which
-/// proves the level has no crossing. False when doubling does not find one in 40 doublings
-/// (a crossing keeps it from converging), breaks down, or its solution fails the checks.
-/// O(n^3) per doubling, 11-28 near a peak (measured); the caller falls back to the pencil.
+/// True when the bounded-real equation has a verified stabilising solution X: the closed
+/// loop stable with a rounding margin (solve_dare_sda), X solving the equation with H moved
+/// by at most residual_tol ||H|| (its backward error), X >= 0 and gamma^2 I - D'D - B'XB > 0
+/// (the bounded-real lemma's conditions). That proves the level has no crossing, to that
+/// backward error. False when doubling does not find one in 40 doublings (a crossing keeps it
+/// from converging), breaks down, or its solution fails a check. O(n^3) per doubling, 11-28
+/// near a peak (measured); the caller falls back to the pencil. Input errors are thrown.
 bool no_crossing_certified(const LevelSet& level, double residual_tol);
 
 }  // namespace mt

@@ -73,10 +73,8 @@ class Cholesky {
   Eigen::LLT<Mat> llt_;
 };
 
-/// A^-1 B and A^-1 B' (row-major, see the top) for a symmetric positive or negative definite
-/// A by Eigen's LDLT with diagonal pivoting (only the lower triangle is read).
-/// Preconditions: B.rows() == A.rows(), respectively B.cols() == A.rows().
+/// A^-1 B for a symmetric positive or negative definite A by Eigen's LDLT with diagonal
+/// pivoting (only the lower triangle is read). Preconditions: B.rows() == A.rows().
 Mat ldlt_solve(const Mat& A, const Mat& B);
-RowMat ldlt_solve_rhs_transposed(const Mat& A, const Mat& B);
 
 }  // namespace mt
