@@ -32,6 +32,28 @@ constexpr double kSmallestResidual = 1e-13;
 // Offset of the two probes beside the start's best (rad/sample).
 constexpr double kProbe = 1e-5;
 
+// Golden-section steps that climb an interval above a level to its top before the next
+// level: sigma_max there to 0.382^24 ~ 1e-10 of its gap to the peak.
+constexpr int kClimbSteps = 24;
+
+// The frequency of the largest sigma_max in [a, b] by golden section, one evaluation per step
+// (the top of a peak the interval holds; one of its local maxima if it holds several).
+double golden_peak(const FrequencyResponse& G, double a, double b, int steps) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = G.sigma_max(x1), f2 = G.sigma_max(x2);
+  for (int k = 0; k < steps; ++k) {
+    if (f1 > f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = b - g * (b - a), f1 = G.sigma_max(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = a + g * (b - a), f2 = G.sigma_max(x2);
+    }
+  }
+  return f1 > f2 ? x1 : x2;
+}
+
 // Frequencies of the first lower bound: 0, pi and the angle of every pole.
 std::vector<double> start_frequencies(const CVec& poles) {
   std::vector<double> w{0.0, kPi};
@@ -173,7 +195,17 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
         if (s > best) best = s, w_best = mid;
       }
       if (best <= gamma) { converged = true; break; }  // no crossing left (or only false ones)
-      likely_peak = riccati_test && best - lb < std::sqrt(2.0 * opt.rtol) * lb;
+      // With the Riccati test: each interval above the level holds a peak; climbed to their
+      // tops, the next level is likely within 2 rtol of the norm, which the test can prove
+      // (one Riccati solve instead of another pencil and the sweep).
+      if (riccati_test)
+        for (size_t i = 0; i + 1 < w.size(); ++i) {
+          if (!(G.sigma_max_above(0.5 * (w[i] + w[i + 1]), gamma) > gamma)) continue;
+          const double x = golden_peak(G, w[i], w[i + 1], kClimbSteps);
+          const double s = G.sigma_max_above(x, best);
+          if (s > best) best = s, w_best = x;
+        }
+      likely_peak = riccati_test;
       lb = best, w_peak = w_best;
     }
     if (!converged)
@@ -193,14 +225,10 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     if (smax <= level_above()) return result(level_above(), "sweep");
     // The sweep found more: climb to the top of its peak (golden section on the sweep's
     // spacing around it) and iterate once more from there.
-    double a = std::max(0.0, w_smax - kPi / kSweepMin), b = std::min(kPi, w_smax + kPi / kSweepMin);
-    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int k = 0; k < kGoldenSteps; ++k) {
-      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-      if (G.sigma_max(x1) > G.sigma_max(x2)) b = x2; else a = x1;
-    }
+    const double a = std::max(0.0, w_smax - kPi / kSweepMin);
+    const double b = std::min(kPi, w_smax + kPi / kSweepMin);
     lb = smax, w_peak = w_smax;
-    raise_to(0.5 * (a + b));
+    raise_to(golden_peak(G, a, b, kGoldenSteps));
   }
   throw Error(ErrorCode::kNotVerified,
               "hinf_norm: a frequency sweep found sigma_max = " + fmt(out.sweep_max) +

@@ -119,8 +119,9 @@ MT_TEST_MAIN {
     const double ref = dense_max(A, B, C, scalar(0.05));
     CHECK(r.norm >= ref * (1 - 2e-8) && r.norm <= ref * (1 + 1e-12));
     CHECK(std::abs(r.peak_frequency - th) < 1e-2);
-    // The peak is off the pole's angle (a probe beside it is higher): the pencil first.
-    CHECK(r.pencil_solves >= 1);
+    // The peak is off the pole's angle (a probe beside it is higher): the pencil first; the
+    // climb to the top of its crossing interval then lets the Riccati test prove the next.
+    CHECK(r.pencil_solves == 1 && r.iterations == 2 && r.verified_by == "riccati");
   }
   // The Riccati test of a level: certified just above the norm (by more than the 2e-8 the
   // result promises, so a level the norm's own rounding cannot reach), refused below it,
