@@ -192,8 +192,8 @@ QZ_HARD = (
 @pytest.mark.parametrize("riccati_test", [True, False])
 @pytest.mark.parametrize("library", ["auto", "eigen"])
 def test_a_pencil_eigens_qz_gave_up_on(library, riccati_test, restore_blas):
-    # (the first level goes to the pencil either way; with the Riccati test the climb to the
-    # peak of its crossing interval lets the test prove the second)
+    # (with the Riccati test the climb from the start's best proves the first level; without
+    # it three levels go to the pencil, where Eigen's QZ gave up)
     from minimax_track import _core
 
     mt.use_blas(library)
@@ -201,7 +201,7 @@ def test_a_pencil_eigens_qz_gave_up_on(library, riccati_test, restore_blas):
     opt = _core.HinfOptions()
     opt.riccati_test = riccati_test
     r = _core.hinf_norm(A, B, C, D, opt)
-    assert r.pencil_solves >= 1
+    assert r.pencil_solves == (0 if riccati_test else 3)
     # attained, and no point of a fine grid above the proven level
     assert dense_sigma(A, B, C, D, [r.peak_frequency])[0] == pytest.approx(r.norm, rel=1e-12)
     assert dense_sigma(A, B, C, D, np.linspace(0, np.pi, 20001)).max() <= r.upper

@@ -137,18 +137,28 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
     const double s = G.sigma_max_above(w, lb);
     if (s > lb) lb = s, w_peak = w;
   };
-  for (double w : start_frequencies(poles)) raise_to(w);
+  std::vector<double> start = start_frequencies(poles);
+  for (double w : start) raise_to(w);
   // A level is tested by its Riccati equation only when it is likely to have no crossing
-  // (a failed test runs ~40 doublings, as much as the pencil): first when the start's best
-  // is a local maximum to kProbe (it often is the peak: 0, pi, a lightly damped pole, the
-  // flat response of a minimax loop), later when the last step of the iteration raised the
-  // bound by less than sqrt(2 rtol) (the next is then within rtol: quadratic convergence).
+  // (a failed test runs ~40 doublings, as much as the pencil): at the first level when the
+  // start's best is the top of its peak (it often is: 0, pi, a lightly damped pole, the flat
+  // response of a minimax loop) or has been climbed to it between the start frequencies
+  // beside it; later after each pencil step, which climbs every interval above its level.
   const double certificate_residual = kCertificateResidual * opt.rtol;
   const bool riccati_test = opt.riccati_test && certificate_residual >= kSmallestResidual;
   bool likely_peak = riccati_test;
   for (double h : {-kProbe, kProbe}) {
     const double w = std::clamp(w_peak + h, 0.0, kPi), level = (1.0 + 2.0 * opt.rtol) * lb;
     if (likely_peak && G.sigma_max_above(w, level) > level) likely_peak = false;
+  }
+  if (riccati_test && !likely_peak) {
+    std::sort(start.begin(), start.end());
+    const auto below = std::lower_bound(start.begin(), start.end(), w_peak);
+    const auto above = std::upper_bound(start.begin(), start.end(), w_peak);
+    const double lo = below == start.begin() ? 0.0 : *std::prev(below);
+    const double hi = above == start.end() ? kPi : *above;
+    raise_to(golden_peak(G, lo, hi, kClimbSteps));
+    likely_peak = true;
   }
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).

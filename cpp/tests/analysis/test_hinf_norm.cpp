@@ -119,9 +119,9 @@ MT_TEST_MAIN {
     const double ref = dense_max(A, B, C, scalar(0.05));
     CHECK(r.norm >= ref * (1 - 2e-8) && r.norm <= ref * (1 + 1e-12));
     CHECK(std::abs(r.peak_frequency - th) < 1e-2);
-    // The peak is off the pole's angle (a probe beside it is higher): the pencil first; the
-    // climb to the top of its crossing interval then lets the Riccati test prove the next.
-    CHECK(r.pencil_solves == 1 && r.iterations == 2 && r.verified_by == "riccati");
+    // The peak is off the pole's angle (a probe beside it is higher): climbed to its top
+    // between the start frequencies beside it, the first level is proven by the Riccati test.
+    CHECK(r.pencil_solves == 0 && r.iterations == 1 && r.verified_by == "riccati");
   }
   // The Riccati test of a level: certified just above the norm (by more than the 2e-8 the
   // result promises, so a level the norm's own rounding cannot reach), refused below it,
@@ -168,10 +168,33 @@ MT_TEST_MAIN {
       CHECK(r.verified_by != "riccati" || r.sweep_points == 0);
       CHECK(r.verified_by != "sweep" || (r.sweep_points > 0 && r.sweep_max <= r.upper));
       CHECK(r.pencil_solves <= r.iterations);
+      // Each pencil step climbs every interval above its level: one pencil at most here.
+      CHECK(r.verified_by == "riccati" && r.pencil_solves <= 1);
       const mt::HinfNorm t = mt::hinf_norm(A, B, C, D, pencil_only);
       CHECK(t.verified_by == "sweep" && t.pencil_solves == t.iterations);
       CHECK(t.norm >= ref * (1 - 2e-8) && t.norm <= ref * (1 + 1e-10));
     }
+  }
+  // More random systems: most are proven at the first level (the start's best climbed to its
+  // top); where the climb found a lower peak, the pencil finds the other and its climbed
+  // level is proven next. Each agrees with the pencil-and-sweep result to 2 rtol.
+  {
+    std::mt19937 gen(3);
+    mt::HinfOptions pencil_only;
+    pencil_only.riccati_test = false;
+    int first = 0, after_pencil = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+      const int n = 2 + trial % 11, m = 1 + trial % 3, p = 1 + (trial / 3) % 3;
+      const Mat A = random_stable(n, gen, 0.3 + 0.69 * (trial % 7) / 6.0);
+      const Mat B = mt_test::gaussian(n, m, gen), C = mt_test::gaussian(p, n, gen);
+      const Mat D = (trial % 2 ? 0.1 : 0.0) * mt_test::gaussian(p, m, gen);
+      const mt::HinfNorm r = mt::hinf_norm(A, B, C, D), t = mt::hinf_norm(A, B, C, D, pencil_only);
+      CHECK(std::abs(r.norm - t.norm) <= 2.5e-8 * t.norm);
+      CHECK(r.norm <= t.upper * (1 + 1e-15) && t.norm <= r.upper * (1 + 1e-15));
+      if (r.verified_by == "riccati" && r.pencil_solves == 0) ++first;
+      if (r.verified_by == "riccati" && r.pencil_solves == 1) ++after_pencil;
+    }
+    CHECK(first >= 120 && after_pencil >= 1);
   }
   // A unit-circle mode the input does not reach is removed: diag(0.5, 1) with B = e0.
   {
