@@ -139,26 +139,25 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
   };
   std::vector<double> start = start_frequencies(poles);
   for (double w : start) raise_to(w);
-  // A level is tested by its Riccati equation only when it is likely to have no crossing
-  // (a failed test runs ~40 doublings, as much as the pencil): at the first level when the
-  // start's best is the top of its peak (it often is: 0, pi, a lightly damped pole, the flat
-  // response of a minimax loop) or has been climbed to it between the start frequencies
-  // beside it; later after each pencil step, which climbs every interval above its level.
+  // With the Riccati test, every level is tested where its lower bound has been climbed to the
+  // top of its peak (a failed test runs ~40 doublings, as much as the pencil): here the
+  // start's best, when a probe beside it is higher (the best often is the top already: 0, pi,
+  // a lightly damped pole, the flat response of a minimax loop), between the start
+  // frequencies beside it; after each pencil step, every interval above its level.
   const double certificate_residual = kCertificateResidual * opt.rtol;
   const bool riccati_test = opt.riccati_test && certificate_residual >= kSmallestResidual;
-  bool likely_peak = riccati_test;
+  bool at_top = true;
   for (double h : {-kProbe, kProbe}) {
     const double w = std::clamp(w_peak + h, 0.0, kPi), level = (1.0 + 2.0 * opt.rtol) * lb;
-    if (likely_peak && G.sigma_max_above(w, level) > level) likely_peak = false;
+    if (riccati_test && at_top && G.sigma_max_above(w, level) > level) at_top = false;
   }
-  if (riccati_test && !likely_peak) {
+  if (!at_top) {
     std::sort(start.begin(), start.end());
     const auto below = std::lower_bound(start.begin(), start.end(), w_peak);
     const auto above = std::upper_bound(start.begin(), start.end(), w_peak);
     const double lo = below == start.begin() ? 0.0 : *std::prev(below);
     const double hi = above == start.end() ? kPi : *above;
     raise_to(golden_peak(G, lo, hi, kClimbSteps));
-    likely_peak = true;
   }
   // A level below every nonzero gain the data can produce counts as zero (G = 0 identically
   // when B, C vanish on the observed part and D = 0).
@@ -195,7 +194,7 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
       const LevelSet level = level_set(A, B, C, D, gamma);
       // The Riccati test first (a verified stabilising solution proves no crossing: the
       // level bounds the norm, no sweep needed); the pencil's crossings when it fails.
-      if (likely_peak && no_crossing_certified(level, certificate_residual))
+      if (riccati_test && no_crossing_certified(level, certificate_residual))
         return result(gamma, "riccati");
       ++out.pencil_solves;
       const std::vector<double> w = crossings(level);
@@ -215,7 +214,6 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
           const double s = G.sigma_max_above(x, best);
           if (s > best) best = s, w_best = x;
         }
-      likely_peak = riccati_test;
       lb = best, w_peak = w_best;
     }
     if (!converged)

@@ -5,12 +5,12 @@
 // (analysis/level_set.hpp), so the midpoints of the crossing frequencies raise a lower bound
 // quadratically until no crossing is left at (1 + 2 rtol) times it.
 //
-// A level likely to have no crossing (the start's best a local maximum, or the iteration
-// nearly converged) is first tested by its bounded-real Riccati equation: a verified
-// stabilising solution proves there is no crossing, so the level bounds the norm (no sweep
-// needed). Otherwise, or when that test fails, the pencil's eigenvalues decide (QZ, ~2-4x the
-// cost of the doubling at n = 14), and a result decided by the pencil is verified on a
-// frequency sweep.
+// Each level is first tested by its bounded-real Riccati equation, its lower bound having been
+// climbed to the top of its peak (golden section: from the start frequencies' best, and after
+// a pencil step in each interval above the level): a verified stabilising solution proves
+// there is no crossing, so the level bounds the norm (no sweep needed). When that test fails
+// (or is off) the pencil's eigenvalues decide (QZ, ~2-4x the cost of the doubling at
+// n = 14), and a result decided by the pencil is verified on a frequency sweep.
 #pragma once
 
 #include <string>
