@@ -198,22 +198,21 @@ HinfNorm hinf_norm(const Mat& A0, const Mat& B0, const Mat& C0, const Mat& D,
         return result(gamma, "riccati");
       ++out.pencil_solves;
       const std::vector<double> w = crossings(level);
+      // Midpoints of the crossing intervals raise the bound. With the Riccati test, each
+      // interval above the level holds a peak and is climbed to its top, so that the next
+      // level is likely within 2 rtol of the norm, which the test can prove (one Riccati
+      // solve instead of another pencil and the sweep).
       double best = 0.0, w_best = 0.0;
       for (size_t i = 0; i + 1 < w.size(); ++i) {
-        const double mid = 0.5 * (w[i] + w[i + 1]), s = G.sigma_max_above(mid, best);
+        const double mid = 0.5 * (w[i] + w[i + 1]);
+        const double s = G.sigma_max_above(mid, riccati_test ? gamma : best);
         if (s > best) best = s, w_best = mid;
+        if (!riccati_test || !(s > gamma)) continue;
+        const double x = golden_peak(G, w[i], w[i + 1], kClimbSteps);
+        const double top = G.sigma_max_above(x, best);
+        if (top > best) best = top, w_best = x;
       }
       if (best <= gamma) { converged = true; break; }  // no crossing left (or only false ones)
-      // With the Riccati test: each interval above the level holds a peak; climbed to their
-      // tops, the next level is likely within 2 rtol of the norm, which the test can prove
-      // (one Riccati solve instead of another pencil and the sweep).
-      if (riccati_test)
-        for (size_t i = 0; i + 1 < w.size(); ++i) {
-          if (!(G.sigma_max_above(0.5 * (w[i] + w[i + 1]), gamma) > gamma)) continue;
-          const double x = golden_peak(G, w[i], w[i + 1], kClimbSteps);
-          const double s = G.sigma_max_above(x, best);
-          if (s > best) best = s, w_best = x;
-        }
       lb = best, w_peak = w_best;
     }
     if (!converged)
