@@ -1,0 +1,28 @@
+// The real Schur form of a small matrix by the Francis double-shift QR iteration, written
+// for the core's sizes (n of a few to a few dozen).
+//
+// Eigen's RealSchur applies its 3 x 3 reflectors through generic block expressions, and
+// LAPACK's dgees calls the BLAS for every reflector of its Hessenberg reduction: at n = 14
+// both took ~21 us, a quarter of a verified Riccati solve (issue 14). Here the reduction and
+// the sweeps are plain loops over columns (contiguous, so the compiler vectorises the
+// column updates), following the classical algorithm (Golub and Van Loan, Alg. 7.4.2 and
+// 7.5.2, with LAPACK dlahqr's deflation test, exceptional shifts and 2 x 2 standardisation).
+//
+// The result is what LAPACK's dgees returns: S = U T U', U orthogonal, T upper
+// quasi-triangular with each 2 x 2 diagonal block standardised (equal diagonal entries and
+// off-diagonal entries of opposite signs: a complex pair), so every nonzero T(i+1, i) marks
+// a complex pair. It is not Eigen's bit for bit (another rounding path), and callers do not
+// depend on which QR iteration produced the form.
+#pragma once
+
+#include "minimax_track/linalg/linalg.hpp"
+
+namespace mt {
+
+/// S = U T U' as above; U is accumulated only when `U` is given. Returns false (T, U then
+/// unspecified) when the iteration has not converged after 30 sweeps per eigenvalue, as
+/// LAPACK's cap, so that the caller can fall back to another QR iteration.
+/// Preconditions: S square and finite.
+bool francis_schur(const Mat& S, Mat& T, Mat* U);
+
+}  // namespace mt
