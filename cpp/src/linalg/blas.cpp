@@ -148,12 +148,6 @@ void gemm_add(const MatView& A, bool transpose_a, const MatView& B, bool transpo
 
 namespace {
 
-// Up to this size the Schur form is francis_schur's (its loops beat Eigen's RealSchur and
-// LAPACK's dgees there: 2.0x / 2.1x at n = 14, 1.6x / 1.7x at n = 100, about even at 150-200,
-// 0.5x LAPACK at n = 400, where dgees' blocked multishift sweeps win); the others are its
-// fallback when it does not converge.
-constexpr long kFrancisMaxSize = 128;
-
 // dgees on T = S; U (when given) receives the Schur vectors.
 bool lapack_real_schur(const BlasBackend* b, const Mat& S, Mat& T, Mat* U) {
   const int n = int(S.rows());
@@ -191,29 +185,6 @@ bool real_schur(const Mat& S, Mat& T) {
   if (S.rows() <= kFrancisMaxSize && francis_schur(S, T, nullptr)) return true;
   const BlasBackend* b = blas_backend_for(S.rows());
   return b ? lapack_real_schur(b, S, T, nullptr) : eigen_real_schur(S, T);
-}
-
-Eigen::VectorXcd schur_eigenvalues(const Mat& T) {
-  const long n = T.rows();
-  Eigen::VectorXcd lambda(n);
-  for (long i = 0; i < n;) {
-    if (i + 1 < n && T(i + 1, i) != 0.0) {
-      const double p = 0.5 * T(i, i) + 0.5 * T(i + 1, i + 1);
-      const double q = std::fabs(0.5 * T(i, i) - 0.5 * T(i + 1, i + 1));
-      // im^2 = -(q^2 + bc) = (r - q)(r + q) with r = sqrt(-bc), factored so that entries
-      // beyond 1e154 do not overflow the squares (bc >= 0: real, im = 0).
-      const double b = T(i, i + 1), c = T(i + 1, i);
-      const double r = std::signbit(b) != std::signbit(c) ? std::sqrt(std::fabs(b)) * std::sqrt(std::fabs(c)) : 0.0;
-      const double im = r > q ? std::sqrt(r - q) * std::sqrt(r + q) : 0.0;
-      lambda(i) = {p, im};
-      lambda(i + 1) = {p, -im};
-      i += 2;
-    } else {
-      lambda(i) = T(i, i);
-      i += 1;
-    }
-  }
-  return lambda;
 }
 
 bool complex_schur(const Mat& S, Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {

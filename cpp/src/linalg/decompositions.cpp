@@ -4,6 +4,7 @@
 #include <string>
 
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/linalg/francis_schur.hpp"
 
 namespace mt {
 
@@ -53,6 +54,10 @@ int eigen_options(bool vectors) {
 }  // namespace
 
 CVec eigenvalues(const Mat& A, const char* what) {
+  // The Schur form's diagonal: francis_schur's sweeps are about twice as fast as the
+  // RealSchur inside EigenSolver at these sizes; EigenSolver stays the fallback.
+  Mat T;
+  if (A.rows() <= kFrancisMaxSize && francis_schur(A, T, nullptr)) return schur_eigenvalues(T);
   Eigen::EigenSolver<Mat> es(A, /*computeEigenvectors=*/false);
   check(es, what, A.rows());
   return es.eigenvalues();

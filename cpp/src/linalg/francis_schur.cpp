@@ -421,4 +421,27 @@ bool francis_schur(const Mat& S, Mat& T, Mat* U) {
   return true;
 }
 
+CVec schur_eigenvalues(const Mat& T) {
+  const long n = T.rows();
+  CVec lambda(n);
+  for (long i = 0; i < n;) {
+    if (i + 1 < n && T(i + 1, i) != 0.0) {
+      const double p = 0.5 * T(i, i) + 0.5 * T(i + 1, i + 1);
+      const double q = std::fabs(0.5 * T(i, i) - 0.5 * T(i + 1, i + 1));
+      // im^2 = -(q^2 + bc) = (r - q)(r + q) with r = sqrt(-bc), factored so that entries
+      // beyond 1e154 do not overflow the squares (bc >= 0: real, im = 0).
+      const double b = T(i, i + 1), c = T(i + 1, i);
+      const double r = std::signbit(b) != std::signbit(c) ? std::sqrt(std::fabs(b)) * std::sqrt(std::fabs(c)) : 0.0;
+      const double im = r > q ? std::sqrt(r - q) * std::sqrt(r + q) : 0.0;
+      lambda(i) = {p, im};
+      lambda(i + 1) = {p, -im};
+      i += 2;
+    } else {
+      lambda(i) = T(i, i);
+      i += 1;
+    }
+  }
+  return lambda;
+}
+
 }  // namespace mt

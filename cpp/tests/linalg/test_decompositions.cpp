@@ -36,8 +36,13 @@ MT_TEST_MAIN {
   const CMat Ac = A.cast<std::complex<double>>();
   CHECK((Ac * ep.vectors - ep.vectors * ep.values.asDiagonal()).norm() <= kTol * A.norm());
   for (long j = 0; j < 7; ++j) CHECK(std::abs(ep.vectors.col(j).norm() - 1.0) <= kTol);
-  CHECK((mt::eigenvalues(A, "A") - ep.values).norm() == 0.0);  // the same iteration
-  CHECK(std::abs(mt::spectral_radius(A) - ep.values.cwiseAbs().maxCoeff()) == 0.0);
+  // eigenvalues() is another QR iteration (francis_schur's): the same set, each to kTol,
+  // and spectral_radius its largest modulus exactly.
+  const mt::CVec values = mt::eigenvalues(A, "A");
+  CHECK(values.size() == 7);
+  for (long i = 0; i < 7; ++i)
+    CHECK((ep.values.array() - values(i)).abs().minCoeff() <= kTol * A.norm());
+  CHECK(mt::spectral_radius(A) == values.cwiseAbs().maxCoeff());
 
   // Symmetric and Hermitian: ascending, orthonormal vectors, S = V diag V'.
   const Mat S = A + A.transpose();

@@ -13,6 +13,7 @@
 
 #include <string>
 
+#include "minimax_track/linalg/francis_schur.hpp"  // schur_eigenvalues, with real_schur
 #include "minimax_track/linalg/linalg.hpp"
 
 namespace mt {
@@ -60,16 +61,13 @@ inline Mat matmul(const MatView& A, bool transpose_a, const MatView& B, bool tra
 }
 
 /// The real Schur form S = U T U' (U orthogonal, T quasi-triangular with 2 x 2 diagonal
-/// blocks for complex pairs), by LAPACK's dgees (multishift QR) when the BLAS is loaded and
-/// S has at least min_size rows, else Eigen's RealSchur. Returns false when the QR iteration
+/// blocks for complex pairs): francis_schur up to kFrancisMaxSize rows; above, or when it
+/// does not converge, LAPACK's dgees (multishift QR) when the BLAS is loaded and S has at
+/// least min_size rows, else Eigen's RealSchur. Returns false when the QR iteration
 /// did not converge or S is not finite. Preconditions: S square.
 bool real_schur(const Mat& S, Mat& T, Mat& U);
 /// T alone, by the same QR iteration (the same T; U is not accumulated, about a third less).
 bool real_schur(const Mat& S, Mat& T);
-
-/// The eigenvalues of a real Schur form T: its 1 x 1 diagonal blocks, and the pair of each
-/// 2 x 2 block (where T(i+1, i) != 0). Preconditions: T quasi-triangular, as real_schur gives.
-Eigen::VectorXcd schur_eigenvalues(const Mat& T);
 
 /// The complex Schur form S = U T U^H of a real S (U unitary, T upper triangular): the
 /// real one of real_schur, its 2 x 2 blocks then made triangular (complex_from_real_schur).

@@ -2,7 +2,7 @@
 // each is compiled once (decompositions.cpp) instead of in every file that uses it: GCC
 // instantiates a decomposition in each translation unit, at 6-11 s of compile CPU apiece at
 // -O3 (measured: EigenSolver 11 s, JacobiSVD 7 s, SelfAdjointEigenSolver 6 s; issue 13).
-// The results are Eigen's, bit for bit.
+// The results are Eigen's, bit for bit, except eigenvalues() (francis_schur.hpp's).
 //
 // Every eigenvalue function throws Error kNoConvergence when the QR iteration does not
 // converge, naming `what` (the caller's matrix) and its size; every one needs finite input
@@ -13,8 +13,9 @@
 
 namespace mt {
 
-/// Eigenvalues of the real square A (Hessenberg QR, Eigen's EigenSolver); a complex pair is
-/// adjacent, in no particular order otherwise.
+/// Eigenvalues of the real square A (the diagonal of francis_schur's Schur form up to its
+/// size limit, else or on its failure Eigen's EigenSolver); a complex pair is adjacent, in
+/// no particular order otherwise.
 CVec eigenvalues(const Mat& A, const char* what);
 
 /// Eigenvalues and eigenvectors of a real square matrix: A V = V diag(values), the columns

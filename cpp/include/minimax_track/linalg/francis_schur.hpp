@@ -19,10 +19,21 @@
 
 namespace mt {
 
+/// The largest size for which it is the core's Schur form (blas.hpp's real_schur,
+/// decompositions.hpp's eigenvalues): its loops beat Eigen's RealSchur and LAPACK's dgees up
+/// to there (2.0x / 2.1x at n = 14, 1.6x / 1.7x at n = 100, about even at 150-200, half
+/// LAPACK's speed at n = 400, where dgees' blocked multishift sweeps win).
+constexpr long kFrancisMaxSize = 128;
+
 /// S = U T U' as above; U is accumulated only when `U` is given. Returns false (T, U then
 /// unspecified) when the iteration has not converged after 30 sweeps per eigenvalue, as
 /// LAPACK's cap, so that the caller can fall back to another QR iteration.
 /// Preconditions: S square and finite.
 bool francis_schur(const Mat& S, Mat& T, Mat* U);
+
+/// The eigenvalues of a real Schur form T (this one's, LAPACK's or Eigen's): its 1 x 1
+/// diagonal blocks, and the pair of each 2 x 2 block (where T(i+1, i) != 0).
+/// Preconditions: T quasi-triangular.
+CVec schur_eigenvalues(const Mat& T);
 
 }  // namespace mt
