@@ -25,6 +25,14 @@ constexpr long kSweepRows = 32;
 inline void stein_axpy(double* y, const double* x, double alpha, long len) {
   for (long k = 0; k < len; ++k) y[k] += alpha * x[k];
 }
+
+// (Y M)(row, col) over the q <= 2 entries Y(row, c .. c+q) M(c .. c+q, col): a solved block
+// times a diagonal block, summed in the order of the Eigen product it replaces.
+inline double block_product(const Mat& Y, long row, long c, const Mat& M, long col, long q) {
+  double s = Y(row, c) * M(c, col);
+  if (q == 2) s += Y(row, c + 1) * M(c + 1, col);
+  return s;
+}
 }  // namespace
 
 // The pairs' systems K y = r (order N <= 4) by Gaussian elimination with complete pivoting
@@ -69,13 +77,14 @@ SteinSolver::PairLu SteinSolver::factor_pair(const Small& Ma, const Small& Mb) {
 
 // Y with Ma Y Mb - Y = R (transposed: the system of K', i.e. Ma' Y Mb' - Y = R), from the
 // pair's factors P K Q = L U: K y = r is L U Q' y = P r, K' y = r is U' L' P y = Q' r.
-SteinSolver::Small SteinSolver::solve_pair(const PairLu& f, const Small& R, bool transposed) {
-  const int p = int(R.rows()), q = int(R.cols()), N = f.N;
+// In place: the p x q block at y (leading dimension ld) holds R and receives Y.
+void SteinSolver::solve_pair(const PairLu& f, double* yb, long ld, int p, int q, bool transposed) {
+  const int N = f.N;
   const auto& K = f.K;
-  double r[4], z[4];
+  double r[4] = {}, z[4] = {};  // zeroed: GCC cannot see that N = p q bounds every read
   for (int b = 0; b < q; ++b)
-    for (int i = 0; i < p; ++i) r[b * p + i] = R(i, b);
-  double y[4];
+    for (int i = 0; i < p; ++i) r[b * p + i] = yb[i + b * ld];
+  double y[4] = {};
   if (N == 1) {
     y[0] = r[0] / K[0][0];
   } else if (!transposed) {
@@ -99,14 +108,19 @@ SteinSolver::Small SteinSolver::solve_pair(const PairLu& f, const Small& R, bool
     for (int k = N - 1; k >= 0; --k) std::swap(z[k], z[f.row[k]]);  // y = P' v
     for (int k = 0; k < N; ++k) y[k] = z[k];
   }
-  Small Y(p, q);
   for (int b = 0; b < q; ++b)
-    for (int i = 0; i < p; ++i) Y(i, b) = y[b * p + i];
-  return Y;
+    for (int i = 0; i < p; ++i) yb[i + b * ld] = y[b * p + i];
 }
 
 SteinSolver::PairLu SteinSolver::factor_blocks(std::size_t bi, std::size_t bj) const {
   const Block &a = blocks_[bi], &b = blocks_[bj];
+  if (a.size == 1 && b.size == 1) {  // two real eigenvalues: factor_pair's one entry, directly
+    PairLu f;
+    f.N = 1;
+    f.K[0][0] = T_(b.start, b.start) * T_(a.start, a.start) - 1.0;
+    f.row[0] = f.col[0] = 0;
+    return f;
+  }
   return factor_pair(T_.block(a.start, a.start, a.size, a.size).transpose(),
                      T_.block(b.start, b.start, b.size, b.size));
 }
@@ -284,18 +298,20 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
           for (long b = 0; b < q; ++b) Y(s, c + b) -= T_(s + 1, s) * acc(s + 1 - r0, b);
       }
     }
-    const Small Tjj = T_.block(c, c, q, q);
     for (std::size_t i = a0; i < a1; ++i) {
       const long r = blocks_[i].start, p = blocks_[i].size;
-      const Small Z = solve_pair(pair(i, j, scratch), Y.block(r, c, p, q), /*transposed=*/false);
-      Y.block(r, c, p, q) = Z;
+      if (p == 1 && q == 1) {  // two real eigenvalues: solve_pair and the update, unrolled
+        const double z = Y(r, c) / pair(i, j, scratch).K[0][0];
+        Y(r, c) = z;
+        if (r + 1 < r1) stein_axpy(&Y(r + 1, c), &Tt_(r + 1, r), -(z * T_(c, c)), r1 - r - 1);
+        continue;
+      }
+      solve_pair(pair(i, j, scratch), &Y(r, c), Y.rows(), int(p), int(q), /*transposed=*/false);
       const long rest = r1 - r - p;
-      if (rest > 0) {  // the rows below: Y_j(r+p:r1, :) -= T'(r+p:r1, r:r+p) Z T_jj
-        const Small ZT = Z * Tjj;
+      if (rest > 0)  // the rows below: Y_j(r+p:r1, :) -= T'(r+p:r1, r:r+p) Z T_jj
         for (long b = 0; b < q; ++b)
           for (long e = 0; e < p; ++e)
-            stein_axpy(&Y(r + p, c + b), &Tt_(r + p, r + e), -ZT(e, b), rest);
-      }
+            stein_axpy(&Y(r + p, c + b), &Tt_(r + p, r + e), -block_product(Y, r + e, c, T_, c + b, q), rest);
     }
   }
 }
@@ -324,17 +340,20 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
           for (long b = 0; b < q; ++b) Z(s + 1, c + b) -= T_(s + 1, s) * acc(s - r0, b);
       }
     }
-    const Small Tjj_t = T_.block(c, c, q, q).transpose();
     for (std::size_t i = a1; i-- > a0;) {
       const long r = blocks_[i].start, p = blocks_[i].size;
-      // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
-      const Small W = solve_pair(pair(i, j, scratch), Z.block(r, c, p, q), /*transposed=*/true);
-      Z.block(r, c, p, q) = W;
-      if (r > r0) {  // the rows above: Z_j(r0:r, :) -= T(r0:r, r:r+p) W T_jj'
-        const Small WT = W * Tjj_t;
-        for (long b = 0; b < q; ++b)
-          for (long e = 0; e < p; ++e) stein_axpy(&Z(r0, c + b), &T_(r0, r + e), -WT(e, b), r - r0);
+      if (p == 1 && q == 1) {  // as in sweep
+        const double w = Z(r, c) / pair(i, j, scratch).K[0][0];
+        Z(r, c) = w;
+        if (r > r0) stein_axpy(&Z(r0, c), &T_(r0, r), -(w * T_(c, c)), r - r0);
+        continue;
       }
+      // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
+      solve_pair(pair(i, j, scratch), &Z(r, c), Z.rows(), int(p), int(q), /*transposed=*/true);
+      if (r > r0)  // the rows above: Z_j(r0:r, :) -= T(r0:r, r:r+p) W T_jj'
+        for (long b = 0; b < q; ++b)
+          for (long e = 0; e < p; ++e)
+            stein_axpy(&Z(r0, c + b), &T_(r0, r + e), -block_product(Z, r + e, c, Tt_, c + b, q), r - r0);
     }
   }
 }

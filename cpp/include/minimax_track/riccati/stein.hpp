@@ -59,8 +59,9 @@ class SteinSolver {
     int N = 0;
   };
   static PairLu factor_pair(const Small& Ma, const Small& Mb);
-  /// Y of the pair's system for the right-hand side R (transposed: of its transpose).
-  static Small solve_pair(const PairLu& f, const Small& R, bool transposed);
+  /// Y of the pair's system for the right-hand side R (transposed: of its transpose), in
+  /// place: R is the p x q block at y with leading dimension ld.
+  static void solve_pair(const PairLu& f, double* y, long ld, int p, int q, bool transposed);
   PairLu factor_blocks(std::size_t i, std::size_t j) const;
   // The pair's factors: the kept ones, or factored now into scratch.
   const PairLu& pair(std::size_t i, std::size_t j, PairLu& scratch) const;
