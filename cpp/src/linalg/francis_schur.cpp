@@ -403,6 +403,7 @@ bool francis_schur(const Mat& S, Mat& T, Mat* U) {
   T = S;
   if (U) U->setIdentity(n, n);
   if (n == 0) return true;
+  if (!all_finite(S)) return false;  // NaN would spin the sweeps to their cap
   // An exact power-of-2 scaling keeps the sums of squares finite and nonzero (undone below).
   const double big = T.cwiseAbs().maxCoeff();
   int e = 0;

@@ -188,6 +188,15 @@ MT_TEST_MAIN {
     CHECK(mt::francis_schur(I, T, &U) && factors_ok(I, T, U) && (T - I).norm() <= 1e-15);
   }
 
+  // NaN or Inf: refused at once, not swept to the iteration cap.
+  {
+    Mat S = mt_test::gaussian(9, 9, gen), T, U;
+    S(4, 2) = NAN;
+    CHECK(!mt::francis_schur(S, T, &U));
+    S(4, 2) = -INFINITY;
+    CHECK(!mt::francis_schur(S, T, nullptr));
+  }
+
   // real_schur uses it up to its size limit and falls back above it: both give valid forms.
   for (long n : {14L, 150L}) {
     const Mat S = mt_test::gaussian(n, n, gen);
