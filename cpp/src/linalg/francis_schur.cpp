@@ -14,8 +14,8 @@ constexpr double kSafeMin = std::numeric_limits<double>::min();
 // without a deflation uses an ad hoc shift to break a cycle.
 constexpr long kSweepsPerEigenvalue = 30;
 constexpr long kExceptional = 10;
-// Input scaled (exactly, by a power of 2) into [2^-400, 2^400] in max |entry|: the sums of
-// squares of the reflectors then neither overflow nor lose the matrix to underflow.
+// Input scaled (exactly, by a power of 2) into [2^-400, 2^400] in max |entry|: the products
+// of two entries in the shifts and the deflation test then neither overflow nor underflow.
 constexpr int kScaleExponent = 400;
 
 // Column-major access to an n x n array.
@@ -27,14 +27,23 @@ struct View {
 };
 
 // (I - tau v v') [alpha; x] = [beta; 0] with v = [1; x_new]: alpha becomes beta, x becomes
-// v's tail, tau is returned (0: the identity, x already zero). As LAPACK's dlarfg,
-// including its rescaling when beta is too small to divide by accurately.
+// v's tail, tau is returned (0: the identity, x exactly zero). As LAPACK's dlarfg, including
+// its rescaling when beta is too small to divide by accurately. The norm is taken relative to
+// the largest entry: squares of raw entries below ~1e-154 lose digits to underflow (a
+// reflector that is no longer orthogonal), and below ~1e-162 vanish (a coupling never
+// removed, the sweeps stall).
 double householder(double& alpha, double* x, long len) {
   if (len <= 0) return 0.0;
-  double ss = 0.0;
-  for (long i = 0; i < len; ++i) ss += x[i] * x[i];
-  if (ss == 0.0) return 0.0;
-  double beta = -std::copysign(std::sqrt(alpha * alpha + ss), alpha);
+  double big = 0.0;
+  for (long i = 0; i < len; ++i) big = std::max(big, std::fabs(x[i]));
+  if (big == 0.0) return 0.0;
+  auto norm_with_alpha = [&] {
+    const double m = std::max(big, std::fabs(alpha)), inv = 1.0 / m;
+    double ss = (alpha * inv) * (alpha * inv);
+    for (long i = 0; i < len; ++i) ss += (x[i] * inv) * (x[i] * inv);
+    return m * std::sqrt(ss);
+  };
+  double beta = -std::copysign(norm_with_alpha(), alpha);
   const double small = kSafeMin / kUlp;
   int rescaled = 0;
   while (std::fabs(beta) < small && rescaled < 20) {
@@ -42,12 +51,9 @@ double householder(double& alpha, double* x, long len) {
     for (long i = 0; i < len; ++i) x[i] /= small;
     alpha /= small;
     beta /= small;
+    big /= small;
   }
-  if (rescaled) {
-    ss = 0.0;
-    for (long i = 0; i < len; ++i) ss += x[i] * x[i];
-    beta = -std::copysign(std::sqrt(alpha * alpha + ss), alpha);
-  }
+  if (rescaled) beta = -std::copysign(norm_with_alpha(), alpha);
   const double tau = (beta - alpha) / beta;
   const double scale = 1.0 / (alpha - beta);
   for (long i = 0; i < len; ++i) x[i] *= scale;
@@ -404,12 +410,13 @@ bool francis_schur(const Mat& S, Mat& T, Mat* U) {
   if (U) U->setIdentity(n, n);
   if (n == 0) return true;
   if (!all_finite(S)) return false;  // NaN would spin the sweeps to their cap
-  // An exact power-of-2 scaling keeps the sums of squares finite and nonzero (undone below).
+  // An exact power-of-2 scaling (entry by entry: 2^-e itself over- or underflows for e near
+  // the exponent range's ends) keeps the shifts' and the deflation test's products finite.
   const double big = T.cwiseAbs().maxCoeff();
   int e = 0;
   if (big > 0.0) {
     std::frexp(big, &e);
-    if (std::abs(e) > kScaleExponent) T *= std::ldexp(1.0, -e);
+    if (std::abs(e) > kScaleExponent) T = T.unaryExpr([e](double t) { return std::ldexp(t, -e); });
     else e = 0;
   }
   Vec work(2 * n + 3);
@@ -418,8 +425,8 @@ bool francis_schur(const Mat& S, Mat& T, Mat* U) {
   hessenberg(H, U ? &Uv : nullptr, work.data(), work.data() + n);
   if (!qr_iteration(H, U ? &Uv : nullptr)) return false;
   for (long j = 0; j + 2 < n; ++j) T.col(j).tail(n - j - 2).setZero();  // exact zeros below
-  if (e) T *= std::ldexp(1.0, e);
-  return true;
+  if (e) T = T.unaryExpr([e](double t) { return std::ldexp(t, e); });
+  return all_finite(T);  // a Schur form of entries near the largest double can overflow
 }
 
 CVec schur_eigenvalues(const Mat& T) {
@@ -429,11 +436,11 @@ CVec schur_eigenvalues(const Mat& T) {
     if (i + 1 < n && T(i + 1, i) != 0.0) {
       const double p = 0.5 * T(i, i) + 0.5 * T(i + 1, i + 1);
       const double q = std::fabs(0.5 * T(i, i) - 0.5 * T(i + 1, i + 1));
-      // im^2 = -(q^2 + bc) = (r - q)(r + q) with r = sqrt(-bc), factored so that entries
-      // beyond 1e154 do not overflow the squares (bc >= 0: real, im = 0).
+      // im^2 = -(q^2 + bc) = r^2 (1 - q/r)(1 + q/r) with r = sqrt(-bc), factored so that
+      // entries beyond 1e154 do not overflow the squares (bc >= 0: real, im = 0).
       const double b = T(i, i + 1), c = T(i + 1, i);
       const double r = std::signbit(b) != std::signbit(c) ? std::sqrt(std::fabs(b)) * std::sqrt(std::fabs(c)) : 0.0;
-      const double im = r > q ? std::sqrt(r - q) * std::sqrt(r + q) : 0.0;
+      const double im = r > q ? r * std::sqrt((1.0 - q / r) * (1.0 + q / r)) : 0.0;
       lambda(i) = {p, im};
       lambda(i + 1) = {p, -im};
       i += 2;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -186,6 +187,49 @@ MT_TEST_MAIN {
     CHECK(mt::francis_schur(Mat::Zero(6, 6), T, &U) && T.isZero(0) && factors_ok(Mat::Zero(6, 6), T, U));
     const Mat I = Mat::Identity(7, 7);
     CHECK(mt::francis_schur(I, T, &U) && factors_ok(I, T, U) && (T - I).norm() <= 1e-15);
+  }
+
+  // Couplings too small to square (a review found the reflectors losing orthogonality below
+  // ~1e-154 and the sweeps stalling below ~1e-162, when squares were taken unscaled): the
+  // reflector's norm is relative to its largest entry, and these converge to full accuracy.
+  for (double t : {1e-158, 1e-160, 1e-161, 1e-170, 1e-300}) {
+    Mat S(3, 3);
+    S << 1, 2, 3, t, 4, 5, 0.7 * t, 6, 7;
+    Mat T, U;
+    CHECK(mt::francis_schur(S, T, &U) && factors_ok(S, T, U) && standard_form(T));
+    Mat H(4, 4);  // Hessenberg with equal diagonals: the test rightly does not deflate t
+    H << 1, -1.0059551609090671, -0.34198035589195175, -0.044724137304382364,
+        -1.1474341817543734, 1, -0.58089399858103907, -0.15151489262227369,
+        0, t, 1, -1.1895173859892083,
+        0, 0, 1.1666820150708253, 1;
+    CHECK(mt::francis_schur(H, T, &U) && factors_ok(H, T, U) && standard_form(T));
+  }
+  // The ends of the exponent range: the input's power-of-2 scaling (2^-e itself overflowed for
+  // max |entry| >= 2^1023 and for subnormal matrices, giving NaN reported as success).
+  {
+    Mat T, U;
+    Mat S = Mat::Zero(2, 2);
+    S(0, 0) = 1e308;
+    S(1, 1) = 1.0;
+    CHECK(mt::francis_schur(S, T, &U) && factors_ok(S, T, U) && mt::all_finite(T));
+    for (double tiny : {1e-310, 3e-320}) {
+      const Mat G = mt_test::gaussian(4, 4, gen) * tiny;
+      // Subnormal entries are rounded to a multiple of 2^-1074 (the smallest subnormal) when
+      // T is scaled back: U T U' matches G to the usual 20 n eps plus a few such units.
+      CHECK(mt::francis_schur(G, T, &U) && mt::all_finite(T) && mt::all_finite(U));
+      CHECK((U.transpose() * U - Mat::Identity(4, 4)).norm() <= 80 * kEps);
+      const double unit = std::numeric_limits<double>::denorm_min();
+      CHECK((U * T * U.transpose() - G).stableNorm() <= 80 * kEps * G.stableNorm() + 64 * unit);
+    }
+    // A Schur form beyond the largest double: refused (T would hold Inf), not returned.
+    const Mat Big = mt_test::gaussian(5, 5, gen) * 1.7e308;
+    CHECK(!mt::francis_schur(Big, T, &U) || (mt::all_finite(T) && factors_ok(Big, T, U)));
+    // schur_eigenvalues of a complex pair near the largest double (r + q overflowed).
+    Mat B(2, 2);
+    B << 1e308, -1.7e308, 1.7e308, -1e308;
+    const mt::CVec ev = mt::schur_eigenvalues(B);
+    CHECK(std::abs(std::abs(ev(0).imag()) - std::sqrt(1.7 * 1.7 - 1.0) * 1e308) <= 1e-15 * 1e308);
+    CHECK(ev(0).real() == 0.0 && ev(1) == std::conj(ev(0)));
   }
 
   // NaN or Inf: refused at once, not swept to the iteration cap.

@@ -26,9 +26,10 @@ namespace mt {
 constexpr long kFrancisMaxSize = 128;
 
 /// S = U T U' as above; U is accumulated only when `U` is given. Returns false (T, U then
-/// unspecified) when S has a NaN or Inf entry, or when the iteration has not converged
-/// after 30 sweeps per eigenvalue (LAPACK's cap), so that the caller can fall back to
-/// another QR iteration or report the failure. Preconditions: S square.
+/// unspecified) when S has a NaN or Inf entry, when the iteration has not converged after
+/// 30 max(10, n) sweeps without a deflation (LAPACK's cap), or when T overflows (entries near
+/// the largest double), so that the caller can fall back to another QR iteration or report
+/// the failure. Preconditions: S square.
 bool francis_schur(const Mat& S, Mat& T, Mat* U);
 
 /// The eigenvalues of a real Schur form T (this one's, LAPACK's or Eigen's): its 1 x 1
