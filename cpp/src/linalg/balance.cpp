@@ -4,6 +4,18 @@
 
 namespace mt {
 
+namespace {
+
+// The 2-norm of v without its entry i, summed apart (not ||v||^2 - v_i^2: beside a diagonal
+// entry of 0.1 an off-diagonal part of 1e-76 cancelled to 0 and the state was never scaled)
+// and without over- or underflow (stableNorm).
+template <class V>
+double off_diagonal_norm(const V& v, long i) {
+  return std::hypot(v.head(i).stableNorm(), v.tail(v.size() - i - 1).stableNorm());
+}
+
+}  // namespace
+
 Vec balancing_scales(const Mat& A) {
   const long n = A.rows();
   Vec d = Vec::Ones(n);
@@ -11,9 +23,8 @@ Vec balancing_scales(const Mat& A) {
   for (int sweep = 0; sweep < 100; ++sweep) {  // converges in a few sweeps; capped anyway
     bool changed = false;
     for (long i = 0; i < n; ++i) {
-      const double aii = Ab(i, i) * Ab(i, i);
-      double c = std::sqrt(std::max(0.0, Ab.col(i).squaredNorm() - aii));
-      double r = std::sqrt(std::max(0.0, Ab.row(i).squaredNorm() - aii));
+      double c = off_diagonal_norm(Ab.col(i), i);
+      double r = off_diagonal_norm(Ab.row(i), i);
       if (c == 0.0 || r == 0.0) continue;
       const double before = c + r;
       double f = 1.0;

@@ -1,8 +1,10 @@
 #include "minimax_track/riccati/dare_diagnose.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/modes.hpp"
 #include "minimax_track/linalg/validate.hpp"
@@ -17,14 +19,30 @@ namespace {
 std::string diagnose_modes(const Mat& A, const Mat& B, const Mat& Q, double circle) {
   const Tolerances tol;
   std::string out;
-  const SchurForm schur = schur_form(A);  // one for both tests
-  auto unstab = unreachable_modes(A, schur, B, 1.0 - circle, tol.mode_rank);
+  // On the balanced system Ab = D^-1 A D (exact, powers of 2), whose Schur form gives the
+  // eigenvalues to its own norm's accuracy: of an A with entries 1e-100 .. 1e100 the
+  // unbalanced one gave an eigenvalue of 1e46 for a spectral radius of 0.5, and named it
+  // unreachable. Reachability is a similarity invariant: (Ab, D^-1 B) and (Ab', D Q D) have
+  // the modes of (A, B) and (A', Q), with left null vectors D w and D^-1 w.
+  const Vec d = balancing_scales(A);
+  const Mat Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
+  const Mat Bb = d.cwiseInverse().asDiagonal() * B;
+  const Mat Qb = d.asDiagonal() * Q * d.asDiagonal();
+  auto back = [](std::vector<Mode> modes, const Vec& scale) {  // directions in A's states
+    for (Mode& md : modes) {
+      md.direction = md.direction.cwiseProduct(scale);
+      md.direction /= std::max(md.direction.norm(), 1e-300);
+    }
+    return modes;
+  };
+  const SchurForm schur = schur_form(Ab);  // one for both tests
+  auto unstab = back(unreachable_modes(Ab, schur, Bb, 1.0 - circle, tol.mode_rank), d.cwiseInverse());
   if (!unstab.empty())
     out = "(A, B) is not stabilisable: " + std::to_string(unstab.size()) +
           " mode(s) with |lambda| >= 1 that B does not reach (" + describe_modes(unstab, {}) + ")";
   std::vector<Mode> blind;
-  for (const Mode& md : unreachable_modes(A.transpose(), transposed(schur), Q, 1.0 - circle,
-                                                  tol.mode_rank))
+  for (const Mode& md : back(unreachable_modes(Ab.transpose(), transposed(schur), Qb, 1.0 - circle,
+                                               tol.mode_rank), d))
     if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle) blind.push_back(md);
   if (!blind.empty())
     out += (out.empty() ? "" : "; ") + std::to_string(blind.size()) +

@@ -3,6 +3,7 @@
 // and the automatic fallback when doubling breaks down or R is singular.
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 
 #include "check.hpp"
@@ -10,6 +11,7 @@
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/stability.hpp"
 #include "minimax_track/riccati/dare.hpp"
+#include "minimax_track/riccati/dare_diagnose.hpp"
 #include "minimax_track/riccati/dare_schur.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
@@ -129,6 +131,30 @@ MT_TEST_MAIN {
     CHECK(message(1, 0.5 * A) == "solved");
     CHECK(message(-1, A).find("invalid_option: stall_doublings must be in [0, 200], got -1") == 0);
     CHECK(message(201, A).find("invalid_option") == 0);
+  }
+  // The diagnosis of a failed solve on a badly balanced A (D A D^-1 with D over 1e-50 ..
+  // 1e50): its unbalanced Schur form gave eigenvalues of 1e12-1e40 for a spectral radius of
+  // 0.5, which the PBH test then named "not stabilisable" (an InputError about good input).
+  // On the balanced system no unstable mode exists, so nothing is named.
+  {
+    std::mt19937 gen(31);
+    std::uniform_int_distribution<int> exponent(-50, 50);
+    for (int trial = 0; trial < 10; ++trial) {
+      const long n = 4 + trial, m = 1 + trial % 3;
+      const Mat A0 = mt_test::random_stable(n, gen, 0.5);
+      mt::Vec g(n);
+      for (long i = 0; i < n; ++i) g(i) = std::pow(10.0, exponent(gen));
+      const Mat A = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal();
+      const Mat B = mt_test::gaussian(n, m, gen) * 1e-40;
+      CHECK(mt::diagnose_problem(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat(), 1e-8).empty());
+    }
+    // A mode that is truly unreachable and unstable is still named, balanced or not.
+    Mat A = Mat::Zero(3, 3);
+    A << 2.0, 0.0, 0.0, 1e30, 0.3, 0.0, 0.0, 1e-30, 0.1;  // graded, lower bidiagonal
+    Mat B = Mat::Zero(3, 1);
+    B(2, 0) = 1.0;  // x2 feeds nothing back: x0 (lambda = 2) and x1 (0.3) are unreachable
+    const std::string cause = mt::diagnose_problem(A, B, Mat::Identity(3, 3), mt_test::scalar(1.0), Mat(), 1e-8);
+    CHECK(cause.find("(A, B) is not stabilisable: 1 mode(s)") == 0 && cause.find("lambda = 2") != std::string::npos);
   }
   if (!mt_test::failures()) std::printf("test_riccati: all checks passed\n");
   return mt_test::report();
