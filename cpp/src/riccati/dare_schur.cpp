@@ -26,6 +26,15 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
   if (m > 0) {  // (Eigen's QR of a matrix without columns is not defined)
     Mat Z(2 * n + m, m);
     Z << B, (S.size() ? Mat(-S) : Mat::Zero(n, m)), R;
+    // Scaled by a power of 2 to max |entry| ~ 1 (exact; the rank and the range do not
+    // change): the QR's squared column norms overflow beyond ~1e154 (R = 1e200 came out as
+    // rank 0, "singular for every X", for a solvable equation) and underflow below ~1e-154.
+    const double zmax = Z.cwiseAbs().maxCoeff();
+    if (zmax > 0.0) {
+      int e = 0;
+      std::frexp(zmax, &e);
+      Z = Z.unaryExpr([e](double z) { return std::ldexp(z, -e); });
+    }
     Eigen::ColPivHouseholderQR<Mat> qr(Z);
     qr.setThreshold(1e3 * std::numeric_limits<double>::epsilon());
     if (qr.rank() < m)

@@ -156,6 +156,26 @@ MT_TEST_MAIN {
     const std::string cause = mt::diagnose_problem(A, B, Mat::Identity(3, 3), mt_test::scalar(1.0), Mat(), 1e-8);
     CHECK(cause.find("(A, B) is not stabilisable: 1 mode(s)") == 0 && cause.find("lambda = 2") != std::string::npos);
   }
+  // The Schur method's rank test of [B; -S; R] at large scales: squared column norms of
+  // R = 1e200 overflowed and a full-rank [B; R] came out as rank 0 ("R + B'XB is singular for
+  // every X", an InputError about a solvable equation; 25 of 300 fuzz cases). Scaled by a
+  // power of 2 first, it is rank 2. The equation: X = Q / (1 - 0.25), the control term
+  // ~1e-200; the doubling solves it, and the pencil must not call it rank-deficient.
+  {
+    std::mt19937 gen(5);
+    const Mat A = 0.5 * Mat::Identity(3, 3), B = mt_test::gaussian(3, 2, gen);
+    const Mat R = 1e200 * Mat::Identity(2, 2);
+    std::string what = "solved";
+    try {
+      const mt::PencilSolution ps = mt::dare_pencil(A, B, Mat::Identity(3, 3), R, Mat());
+      CHECK((ps.X - Mat::Identity(3, 3) / 0.75).norm() <= 1e-12);
+    } catch (const mt::Error& e) {
+      what = e.what();
+    }
+    CHECK(what == "solved");
+    const mt::DareResult res = mt::solve_dare(A, B, Mat::Identity(3, 3), R, Mat(), mt::DareOptions());
+    CHECK((res.X - Mat::Identity(3, 3) / 0.75).norm() <= 1e-12);
+  }
   if (!mt_test::failures()) std::printf("test_riccati: all checks passed\n");
   return mt_test::report();
 }
