@@ -42,13 +42,16 @@ double stein_inverse_norm(const SteinSolver& stein, long n, const Mat* identity_
 
 double dare_condition(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& X,
                       const DareEvaluation& ev, const SteinSolver& stein, const Mat* identity_solution) {
-  const double nx = X.norm();
+  // Norms without over- or underflow (Eigen's norm() squares: ||R|| = 1e200 came out Inf, and
+  // an equation solved to full accuracy was reported with condition Inf); ||K||^2 ||R|| as
+  // ||K|| (||K|| ||R||), which stays in range when K is small because R is large.
+  const double nx = X.stableNorm();
   if (nx == 0.0) return 1.0;
   const double inv = stein_inverse_norm(stein, A.rows(), identity_solution);
-  const double nk = ev.K.size() ? ev.K.norm() : 0.0;
-  const double xac = matmul(X, false, ev.Ac, false).norm();
-  const double data = Q.norm() + nk * nk * (R.size() ? R.norm() : 0.0) +
-                      2.0 * xac * (A.norm() + nk * (B.size() ? B.norm() : 0.0));
+  const double nk = ev.K.size() ? ev.K.stableNorm() : 0.0;
+  const double xac = matmul(X, false, ev.Ac, false).stableNorm();
+  const double data = Q.stableNorm() + nk * (nk * (R.size() ? R.stableNorm() : 0.0)) +
+                      2.0 * xac * (A.stableNorm() + nk * (B.size() ? B.stableNorm() : 0.0));
   return std::max(1.0, inv * data / nx);
 }
 

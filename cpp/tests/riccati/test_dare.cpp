@@ -176,6 +176,19 @@ MT_TEST_MAIN {
     const mt::DareResult res = mt::solve_dare(A, B, Mat::Identity(3, 3), R, Mat(), mt::DareOptions());
     CHECK((res.X - Mat::Identity(3, 3) / 0.75).norm() <= 1e-12);
   }
+  // The condition estimate is scale-free in (B, R) -> (s B, s^2 R): the same X and the same
+  // condition (Eigen's norm() of R = 1e200 overflowed, and the estimate came out Inf).
+  {
+    mt::DareOptions opt;
+    opt.estimate_condition = true;
+    const Mat A = mt_test::scalar(0.5), Q = mt_test::scalar(1.0);
+    const mt::DareResult one = mt::solve_dare(A, mt_test::scalar(1.0), Q, mt_test::scalar(1.0), Mat(), opt);
+    for (double s : {1e100, 1e150, 1e-150}) {
+      const mt::DareResult big = mt::solve_dare(A, mt_test::scalar(s), Q, mt_test::scalar(s * s), Mat(), opt);
+      CHECK(std::abs(big.X(0, 0) - one.X(0, 0)) <= 1e-14 * one.X(0, 0));
+      CHECK(std::abs(big.condition - one.condition) <= 1e-12 * one.condition);
+    }
+  }
   if (!mt_test::failures()) std::printf("test_riccati: all checks passed\n");
   return mt_test::report();
 }
