@@ -168,6 +168,34 @@ def test_well_conditioned_equation_does_not_warn():
     assert 1 <= res.condition < 10
 
 
+@pytest.mark.parametrize("scale", [1e100, 1e150, 1e-150])
+def test_input_scaling_changes_neither_solution_nor_verdict(scale):
+    # u -> u / s: (B, R) -> (s B, s^2 R) is the same equation. Eigen's norm() of R = 1e200
+    # overflowed in the condition estimate (condition Inf, an IllConditionedWarning on an
+    # exact solution), and the Schur method's rank test of [B; R] called it singular.
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((4, 4))
+    A *= 1.1 / max(abs(np.linalg.eigvals(A)))
+    B, Q, R = rng.standard_normal((4, 2)), np.eye(4), np.eye(2)
+    ref = mt.solve_dare(A, B, Q, R)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        X, L, G = mt.dare(A, scale * B, Q, scale ** 2 * R)
+        res = mt.solve_dare(A, scale * B, Q, scale ** 2 * R)
+    # Solved to rounding: the difference is the equation's condition times eps.
+    tol = 1e-12 * ref.condition * np.linalg.norm(ref.X)
+    assert np.linalg.norm(X - ref.X) <= tol
+    assert res.condition == pytest.approx(ref.condition, rel=1e-6)
+    assert np.allclose(G * scale, np.linalg.solve(R + B.T @ ref.X @ B, B.T @ ref.X @ A), rtol=1e-9)
+    if scale > 1:
+        # The Schur method too. (Not at 1e-150: with R = 1e-300 beside Q = I its Cayley
+        # transform is singular to working precision, a limit of the unbalanced pencil.)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            schur = mt.solve_dare(A, scale * B, Q, scale ** 2 * R, method="schur")
+        assert np.linalg.norm(schur.X - ref.X) <= tol
+
+
 # ---- degenerate sizes and options ------------------------------------------------------
 
 @pytest.mark.parametrize("call", [
