@@ -45,13 +45,13 @@ double dare_condition(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
   // Norms without over- or underflow (Eigen's norm() squares: ||R|| = 1e200 came out Inf, and
   // an equation solved to full accuracy was reported with condition Inf); ||K||^2 ||R|| as
   // ||K|| (||K|| ||R||), which stays in range when K is small because R is large.
-  const double nx = X.stableNorm();
+  const double nx = frobenius_norm(X);
   if (nx == 0.0) return 1.0;
   const double inv = stein_inverse_norm(stein, A.rows(), identity_solution);
-  const double nk = ev.K.size() ? ev.K.stableNorm() : 0.0;
-  const double xac = matmul(X, false, ev.Ac, false).stableNorm();
-  const double data = Q.stableNorm() + nk * (nk * (R.size() ? R.stableNorm() : 0.0)) +
-                      2.0 * xac * (A.stableNorm() + nk * (B.size() ? B.stableNorm() : 0.0));
+  const double nk = ev.K.size() ? frobenius_norm(ev.K) : 0.0;
+  const double xac = frobenius_norm(matmul(X, false, ev.Ac, false));
+  const double data = frobenius_norm(Q) + nk * (nk * (R.size() ? frobenius_norm(R) : 0.0)) +
+                      2.0 * xac * (frobenius_norm(A) + nk * (B.size() ? frobenius_norm(B) : 0.0));
   return std::max(1.0, inv * data / nx);
 }
 

@@ -24,5 +24,17 @@ MT_TEST_MAIN {
   C(0, 0) = inf;
   C(1, 1) = -inf;
   CHECK(!mt::all_finite(C));
+  // frobenius_norm: norm() where its squares stay in range (the same bits), stableNorm()
+  // where they overflow or underflow.
+  {
+    const Mat M = Mat::Constant(2, 3, 0.5);
+    CHECK(mt::frobenius_norm(M) == M.norm());
+    const double exact = std::sqrt(6.0) * 0.5;
+    for (double s : {1e200, 1e-200, 1e300}) {
+      const double v = mt::frobenius_norm(M * s);
+      CHECK(std::isfinite(v) && std::abs(v / s - exact) <= 1e-15 * exact);
+    }
+    CHECK(mt::frobenius_norm(Mat::Zero(3, 3)) == 0.0 && mt::frobenius_norm(Mat(0, 0)) == 0.0);
+  }
   return mt_test::report();
 }

@@ -41,4 +41,9 @@ double min_eig_relative(const Mat& A);
 /// Maximum absolute entry, and whether every entry is finite.
 bool all_finite(const Mat& A);
 
+/// ||M||_F without over- or underflow: Eigen's norm() (which squares the entries: Inf
+/// beyond ~1e154, digits lost below ~1e-154) where that stays in range, else stableNorm().
+/// Preconditions: M finite.
+double frobenius_norm(const Mat& M);
+
 }  // namespace mt
