@@ -31,7 +31,7 @@ std::string diagnose_modes(const Mat& A, const Mat& B, const Mat& Q, double circ
   auto back = [](std::vector<Mode> modes, const Vec& scale) {  // directions in A's states
     for (Mode& md : modes) {
       md.direction = md.direction.cwiseProduct(scale);
-      md.direction /= std::max(md.direction.norm(), 1e-300);
+      md.direction /= std::max(md.direction.stableNorm(), 1e-300);  // scales reach 1e150
     }
     return modes;
   };
