@@ -410,22 +410,17 @@ bool francis_schur(const Mat& S, Mat& T, Mat* U) {
   if (U) U->setIdentity(n, n);
   if (n == 0) return true;
   if (!all_finite(S)) return false;  // NaN would spin the sweeps to their cap
-  // An exact power-of-2 scaling (entry by entry: 2^-e itself over- or underflows for e near
-  // the exponent range's ends) keeps the shifts' and the deflation test's products finite.
-  const double big = T.cwiseAbs().maxCoeff();
-  int e = 0;
-  if (big > 0.0) {
-    std::frexp(big, &e);
-    if (std::abs(e) > kScaleExponent) T = T.unaryExpr([e](double t) { return std::ldexp(t, -e); });
-    else e = 0;
-  }
+  // An exact power-of-2 scaling keeps the shifts' and the deflation test's products finite.
+  int e = magnitude_exponent(T);
+  if (std::abs(e) > kScaleExponent) scale_by_power_of_two(T, -e);
+  else e = 0;
   Vec work(2 * n + 3);
   View H{T.data(), n};
   View Uv{U ? U->data() : nullptr, n};
   hessenberg(H, U ? &Uv : nullptr, work.data(), work.data() + n);
   if (!qr_iteration(H, U ? &Uv : nullptr)) return false;
   for (long j = 0; j + 2 < n; ++j) T.col(j).tail(n - j - 2).setZero();  // exact zeros below
-  if (e) T = T.unaryExpr([e](double t) { return std::ldexp(t, e); });
+  if (e) scale_by_power_of_two(T, e);
   return all_finite(T);  // a Schur form of entries near the largest double can overflow
 }
 

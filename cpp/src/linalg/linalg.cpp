@@ -87,4 +87,14 @@ double frobenius_norm(const Mat& M) {
   return std::isfinite(v) && v > 1e-140 ? v : M.stableNorm();
 }
 
+int magnitude_exponent(const Mat& M) {
+  int e = 0;
+  if (M.size() > 0) std::frexp(M.cwiseAbs().maxCoeff(), &e);
+  return e;
+}
+
+void scale_by_power_of_two(Mat& M, int e) {
+  M = M.unaryExpr([e](double x) { return std::ldexp(x, e); });
+}
+
 }  // namespace mt

@@ -29,12 +29,7 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
     // Scaled by a power of 2 to max |entry| ~ 1 (exact; the rank and the range do not
     // change): the QR's squared column norms overflow beyond ~1e154 (R = 1e200 came out as
     // rank 0, "singular for every X", for a solvable equation) and underflow below ~1e-154.
-    const double zmax = Z.cwiseAbs().maxCoeff();
-    if (zmax > 0.0) {
-      int e = 0;
-      std::frexp(zmax, &e);
-      Z = Z.unaryExpr([e](double z) { return std::ldexp(z, -e); });
-    }
+    scale_by_power_of_two(Z, -magnitude_exponent(Z));
     Eigen::ColPivHouseholderQR<Mat> qr(Z);
     qr.setThreshold(1e3 * std::numeric_limits<double>::epsilon());
     if (qr.rank() < m)

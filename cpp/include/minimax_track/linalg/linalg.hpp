@@ -46,4 +46,12 @@ bool all_finite(const Mat& A);
 /// Preconditions: M finite.
 double frobenius_norm(const Mat& M);
 
+/// The exponent e with max |M_ij| in [2^(e-1), 2^e) (0 for a zero or empty M): M 2^-e has
+/// entries below 1 in magnitude. Preconditions: M finite.
+int magnitude_exponent(const Mat& M);
+
+/// M <- M 2^e entry by entry: exact while the entries stay in the normal range (2^e itself
+/// over- or underflows for e near the exponent range's ends, so it is not formed).
+void scale_by_power_of_two(Mat& M, int e);
+
 }  // namespace mt
