@@ -35,7 +35,7 @@ Attempt certify(const Mat& A, double R, double radius) {
     a.failure = "the Stein equation (A/R)'W(A/R) - W = -I is singular to working precision";
     return a;
   }
-  Mat W = stein.solve(-Mat::Identity(n, n));
+  Mat W = stein.solve_symmetric(-Mat::Identity(n, n));
   W = 0.5 * (W + W.transpose()).eval();
   Mat E = S.transpose() * W * S - W;
   E.diagonal().array() += 1.0;

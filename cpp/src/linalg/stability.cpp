@@ -115,7 +115,7 @@ StabilityCheck check_stable(const Mat& S, const SteinSolver& stein, Mat* identit
   StabilityCheck c = from_eigenvalues(stein.eigenvalues());
   if (!(c.radius < 1.0) || !stein.solvable()) return c;
   // U'(-I)U = -I: the equation starts in the Schur basis; one change of basis back.
-  Mat Y = stein.solve_schur(-Mat::Identity(n, n));
+  Mat Y = stein.solve_symmetric_schur(-Mat::Identity(n, n));
   Mat W = stein.to_original(Y);
   if (identity_solution) *identity_solution = std::move(Y);
   lyapunov_certificate(S, std::move(W), c);

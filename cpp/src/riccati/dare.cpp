@@ -248,10 +248,10 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   // One Schur factorisation of the closed loop ev.Ac serves the Newton step, the stability
   // certificate and the condition estimate; it is redone only when X (and so Ac) changes.
   std::unique_ptr<SteinSolver> stein;
-  auto factor = [&] {
+  auto factor = [&](SteinBasis basis) {
     check_cancelled();  // the verification of a large solve takes as long as its doublings
     try {
-      stein = std::make_unique<SteinSolver>(ev.Ac, /*allow_singular=*/true);
+      stein = std::make_unique<SteinSolver>(ev.Ac, /*allow_singular=*/true, basis);
     } catch (const Error&) {
       stein.reset();
     }
@@ -261,7 +261,7 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   const bool refine = res.method != "doubling" || ev.residual > std::max(kRefineResidual, rounding) ||
                       res.breakdown_condition > 1e6;
   for (int k = 0; refine && k < kMaxRefinements && std::isfinite(ev.residual); ++k) {
-    factor();  // polls for Ctrl-C first
+    factor(SteinBasis::kOriginal);  // polls for Ctrl-C first; the step solves in A's basis
     if (!solvable()) break;
     Mat Xn = newton_step(ev, res.X, *stein);
     DareEvaluation en = evaluate_dare(A, B, Q, R, S, Xn);
@@ -279,7 +279,7 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   }
   // Without the doubling bound the certificate needs the factorisation (when the Schur
   // form failed, check_stable(Ac) raises that failure as before).
-  if (!(res.closed_loop_radius < 1.0) && !stein) factor();
+  if (!(res.closed_loop_radius < 1.0) && !stein) factor(SteinBasis::kOriginal);
   Mat y_identity;  // the certificate's Stein solve, reused by the condition estimate
   StabilityCheck st = closed_loop_stability(ev.Ac, res.closed_loop_radius, stein.get(), &y_identity);
   // The certificate proves the computed closed loop stable. Whether X is the stabilising
@@ -287,7 +287,9 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
   // equation's error cond * eps, which can exceed the distance to the circle (a unit-circle
   // pair of the pencil split by rounding). Then the condition and the data's modes decide.
   if (st.stable && (opt.estimate_condition || st.radius > 1.0 - kConditionRadius)) {
-    if (!stein) factor();
+    // The doubling bound proved stability: the estimate (norms, in the Schur basis) and the
+    // returned eigenvalues need T alone.
+    if (!stein) factor(SteinBasis::kSchurOnly);
     res.condition = solvable() ? dare_condition(A, B, Q, R, res.X, ev, *stein,
                                                 y_identity.size() ? &y_identity : nullptr)
                                : INFINITY;

@@ -23,16 +23,16 @@ double stein_inverse_norm(const SteinSolver& stein, long n, const Mat* identity_
   // first solve up to sign and scale (norms and the next direction do not see the sign).
   const double scale = 1.0 / std::sqrt(double(n));
   Mat W = identity_solution ? Mat(*identity_solution * scale)
-                            : stein.solve_schur(Mat::Identity(n, n) * scale);
+                            : stein.solve_symmetric_schur(Mat::Identity(n, n) * scale);
   double est = 0.0;
   for (int k = 0; k < kPowerSteps; ++k) {
-    if (k > 0) W = stein.solve_schur(W);
+    if (k > 0) W = stein.solve_symmetric_schur(W);  // every iterate is symmetric
     const double nw = W.norm();
     if (!(nw > 0.0) || !std::isfinite(nw)) return std::isfinite(nw) ? est : nw;
     const double prev = est;
     est = std::max(est, nw);  // ||Omega^-1 C|| with ||C|| = 1
     if (k + 1 == kPowerSteps || (k > 0 && est <= prev * (1.0 + 1e-3))) break;
-    W = stein.solve_adjoint_schur(W / nw);
+    W = stein.solve_adjoint_symmetric_schur(W / nw);
     const double nc = W.norm();
     if (!(nc > 0.0) || !std::isfinite(nc)) break;
     W /= nc;

@@ -39,7 +39,7 @@ DareEvaluation evaluate_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat
 }
 
 Mat newton_step(const DareEvaluation& ev, const Mat& X, const SteinSolver& stein) {
-  Mat dX = stein.solve(-ev.residual_matrix);
+  Mat dX = stein.solve_symmetric(-ev.residual_matrix);  // the residual is symmetrised
   Mat Xn = X + dX;
   return 0.5 * (Xn + Xn.transpose());
 }

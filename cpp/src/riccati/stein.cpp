@@ -7,32 +7,18 @@
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/error.hpp"
+#include "minimax_track/riccati/stein_detail.hpp"
 
 namespace mt {
+
+using stein_detail::axpy;
+using stein_detail::block_product;
+using stein_detail::kSweepRows;
 
 namespace {
 // Pairs of diagonal blocks whose factors are kept (blocks^2 of them, 168 bytes each: 0.69 MB
 // at this limit); above it the O(n^3) sweeps dominate and the factors are made per use.
 constexpr std::size_t kCachedBlocks = 64;
-// Ranges of at most this many rows and columns are swept block by block; larger ones are
-// split in halves whose coupling is a matrix product (gemm). At and below it (the quadrotor's
-// n = 14) the solve is the plain sweep.
-constexpr long kSweepRows = 32;
-
-// y += alpha x over len entries: the sweeps' updates as plain loops over contiguous column
-// segments. As Eigen products of dynamic size, each (rest x 2) x (2 x 1) update went to
-// Eigen's GEMM with its packing (at n = 100 that was most of a solve).
-inline void stein_axpy(double* y, const double* x, double alpha, long len) {
-  for (long k = 0; k < len; ++k) y[k] += alpha * x[k];
-}
-
-// (Y M)(row, col) over the q <= 2 entries Y(row, c .. c+q) M(c .. c+q, col): a solved block
-// times a diagonal block, summed in the order of the Eigen product it replaces.
-inline double block_product(const Mat& Y, long row, long c, const Mat& M, long col, long q) {
-  double s = Y(row, c) * M(c, col);
-  if (q == 2) s += Y(row, c + 1) * M(c + 1, col);
-  return s;
-}
 }  // namespace
 
 // The pairs' systems K y = r (order N <= 4) by Gaussian elimination with complete pivoting
@@ -131,10 +117,11 @@ const SteinSolver::PairLu& SteinSolver::pair(std::size_t bi, std::size_t bj,
   return pair_lu_[bi * blocks_.size() + bj];  // (by reference: 168 bytes per block pair)
 }
 
-SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
+SteinSolver::SteinSolver(const Mat& S, bool allow_singular, SteinBasis basis) : basis_(basis) {
   const long n = S.rows();
   if (n == 0) return;
-  if (!real_schur(S, T_, U_))  // LAPACK's when the run-time BLAS is loaded (blas.hpp)
+  // LAPACK's above kFrancisMaxSize when the run-time BLAS is loaded (blas.hpp)
+  if (!(basis == SteinBasis::kOriginal ? real_schur(S, T_, U_) : real_schur(S, T_)))
     throw Error(ErrorCode::kBreakdown, "Stein equation: the Schur form of the closed loop failed");
   Tt_ = T_.transpose();  // solve() walks T by rows: contiguous as the columns of T'
   // Diagonal blocks: 2 x 2 where the subdiagonal is nonzero (Eigen splits real pairs).
@@ -144,11 +131,13 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
     blocks_.push_back({i, size});
     i += size;
   }
-  // The operator W -> S'WS - W has eigenvalues conj(lambda_i) lambda_j - 1.
-  double smallest = std::numeric_limits<double>::infinity();
+  // The operator W -> S'WS - W has eigenvalues conj(lambda_i) lambda_j - 1. Compared
+  // squared (std::norm): std::abs's hypot on all n^2 of them was 8 % of this constructor.
+  double smallest_sq = std::numeric_limits<double>::infinity();
   for (long i = 0; i < n; ++i)
     for (long j = 0; j < n; ++j)
-      smallest = std::min(smallest, std::abs(std::conj(lambda_(i)) * lambda_(j) - 1.0));
+      smallest_sq = std::min(smallest_sq, std::norm(std::conj(lambda_(i)) * lambda_(j) - 1.0));
+  const double smallest = std::sqrt(smallest_sq);
   solvable_ = smallest > 64 * std::numeric_limits<double>::epsilon();
   if (!solvable_ && !allow_singular)
     throw Error(ErrorCode::kBreakdown,
@@ -162,6 +151,13 @@ SteinSolver::SteinSolver(const Mat& S, bool allow_singular) {
   }
 }
 
+void SteinSolver::require_vectors() const {
+  if (basis_ != SteinBasis::kOriginal)
+    throw Error(ErrorCode::kInvalidOption,
+                "Stein solver: made with SteinBasis::kSchurOnly, it has no Schur vectors U "
+                "(only the Schur-basis solves)");
+}
+
 Mat SteinSolver::solve(const Mat& C) const {
   if (T_.rows() == 0) return Mat(0, 0);
   return to_original(solve_schur(to_schur(C)));
@@ -173,10 +169,12 @@ Mat SteinSolver::solve_adjoint(const Mat& C) const {
 }
 
 Mat SteinSolver::to_schur(const Mat& C) const {
+  require_vectors();
   return matmul(matmul(U_, true, C, false), false, U_, false);
 }
 
 Mat SteinSolver::to_original(const Mat& Y) const {
+  require_vectors();
   return matmul(matmul(U_, false, Y, false), false, U_, true);
 }
 
@@ -287,10 +285,10 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
     if (c > c0) {
       acc.leftCols(q).setZero();  // acc = Y(a, c0:c) T(c0:c, c:c+q)
       for (long b = 0; b < q; ++b)
-        for (long l = c0; l < c; ++l) stein_axpy(&acc(0, b), &Y(r0, l), T_(l, c + b), m);
+        for (long l = c0; l < c; ++l) axpy(&acc(0, b), &Y(r0, l), T_(l, c + b), m);
       // Y_j -= tril(T_aa') acc, by the columns of T' (rows l..r1 of column l)
       for (long b = 0; b < q; ++b)
-        for (long l = r0; l < r1; ++l) stein_axpy(&Y(l, c + b), &Tt_(l, l), -acc(l - r0, b), r1 - l);
+        for (long l = r0; l < r1; ++l) axpy(&Y(l, c + b), &Tt_(l, l), -acc(l - r0, b), r1 - l);
       // T' has T's subdiagonal above its diagonal (the 2 x 2 blocks' lower entries).
       for (std::size_t i = a0; i < a1; ++i) {
         const long s = blocks_[i].start;
@@ -303,7 +301,7 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
       if (p == 1 && q == 1) {  // two real eigenvalues: solve_pair and the update, unrolled
         const double z = Y(r, c) / pair(i, j, scratch).K[0][0];
         Y(r, c) = z;
-        if (r + 1 < r1) stein_axpy(&Y(r + 1, c), &Tt_(r + 1, r), -(z * T_(c, c)), r1 - r - 1);
+        if (r + 1 < r1) axpy(&Y(r + 1, c), &Tt_(r + 1, r), -(z * T_(c, c)), r1 - r - 1);
         continue;
       }
       solve_pair(pair(i, j, scratch), &Y(r, c), Y.rows(), int(p), int(q), /*transposed=*/false);
@@ -311,7 +309,7 @@ void SteinSolver::sweep(Mat& Y, std::size_t a0, std::size_t a1, std::size_t b0,
       if (rest > 0)  // the rows below: Y_j(r+p:r1, :) -= T'(r+p:r1, r:r+p) Z T_jj
         for (long b = 0; b < q; ++b)
           for (long e = 0; e < p; ++e)
-            stein_axpy(&Y(r + p, c + b), &Tt_(r + p, r + e), -block_product(Y, r + e, c, T_, c + b, q), rest);
+            axpy(&Y(r + p, c + b), &Tt_(r + p, r + e), -block_product(Y, r + e, c, T_, c + b, q), rest);
     }
   }
 }
@@ -330,10 +328,10 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
     if (c + q < c1) {
       acc.leftCols(q).setZero();  // acc = Z(a, c+q:c1) T(c:c+q, c+q:c1)'
       for (long b = 0; b < q; ++b)
-        for (long l = c + q; l < c1; ++l) stein_axpy(&acc(0, b), &Z(r0, l), T_(c + b, l), m);
+        for (long l = c + q; l < c1; ++l) axpy(&acc(0, b), &Z(r0, l), T_(c + b, l), m);
       // Z_j -= triu(T_aa) acc, by the columns of T (rows r0..l of column l)
       for (long b = 0; b < q; ++b)
-        for (long l = r0; l < r1; ++l) stein_axpy(&Z(r0, c + b), &T_(r0, l), -acc(l - r0, b), l - r0 + 1);
+        for (long l = r0; l < r1; ++l) axpy(&Z(r0, c + b), &T_(r0, l), -acc(l - r0, b), l - r0 + 1);
       for (std::size_t i = a0; i < a1; ++i) {
         const long s = blocks_[i].start;
         if (blocks_[i].size == 2)
@@ -345,7 +343,7 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
       if (p == 1 && q == 1) {  // as in sweep
         const double w = Z(r, c) / pair(i, j, scratch).K[0][0];
         Z(r, c) = w;
-        if (r > r0) stein_axpy(&Z(r0, c), &T_(r0, r), -(w * T_(c, c)), r - r0);
+        if (r > r0) axpy(&Z(r0, c), &T_(r0, r), -(w * T_(c, c)), r - r0);
         continue;
       }
       // T_rr W T_jj' - W: the transpose of the forward pair's system (Tjj' kron T_rr' - I)
@@ -353,7 +351,7 @@ void SteinSolver::sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::siz
       if (r > r0)  // the rows above: Z_j(r0:r, :) -= T(r0:r, r:r+p) W T_jj'
         for (long b = 0; b < q; ++b)
           for (long e = 0; e < p; ++e)
-            stein_axpy(&Z(r0, c + b), &T_(r0, r + e), -block_product(Z, r + e, c, Tt_, c + b, q), r - r0);
+            axpy(&Z(r0, c + b), &T_(r0, r + e), -block_product(Z, r + e, c, Tt_, c + b, q), r - r0);
     }
   }
 }

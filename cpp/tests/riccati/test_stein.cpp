@@ -7,6 +7,7 @@
 
 #include "check.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
+#include "minimax_track/linalg/error.hpp"
 #include "minimax_track/riccati/stein.hpp"
 
 using mt::Mat;
@@ -39,6 +40,16 @@ Eigen::VectorXcd sorted(Eigen::VectorXcd v) {
   return v;
 }
 
+template <class F>
+bool throws_code(F f, mt::ErrorCode code) {
+  try {
+    f();
+  } catch (const mt::Error& e) {
+    return e.code() == code;
+  }
+  return false;
+}
+
 void check_case(const Mat& S, unsigned seed) {
   const long n = S.rows();
   const mt::SteinSolver stein(S);
@@ -51,6 +62,37 @@ void check_case(const Mat& S, unsigned seed) {
   const Mat Cs = C + C.transpose();
   const Mat Ws = stein.solve(Cs);
   CHECK((Ws - Ws.transpose()).norm() <= 1e-12 * Ws.norm());
+  // The symmetric solves (lower blocks solved, the rest mirrored): exactly symmetric,
+  // backward stable like the general ones, and the same solution to the operator's
+  // conditioning (1e-10: these operators' condition numbers are below 1e3, times rounding).
+  const Mat Wy = stein.solve_symmetric(Cs), Zy = stein.to_original(stein.solve_adjoint_symmetric_schur(stein.to_schur(Cs)));
+  CHECK(rel_solve(S, Wy, Cs) < 1e-12);
+  CHECK(rel_adjoint(S, Zy, Cs) < 1e-12);
+  CHECK((Wy - Ws).norm() <= 1e-10 * Ws.norm());
+  CHECK((Zy - stein.solve_adjoint(Cs)).norm() <= 1e-10 * Zy.norm());
+  // Only the lower triangle is read: garbage above it changes no bit.
+  const Mat Cgs = stein.to_schur(Cs), Cgg = [&] {
+    Mat M = Cgs;
+    M.triangularView<Eigen::StrictlyUpper>() = random_matrix(n, seed + 3);
+    return M;
+  }();
+  CHECK(stein.solve_symmetric_schur(Cgs) == stein.solve_symmetric_schur(Cgg));
+  CHECK(stein.solve_adjoint_symmetric_schur(Cgs) == stein.solve_adjoint_symmetric_schur(Cgg));
+  {
+    const Mat Ys = stein.solve_symmetric_schur(Cgs), Zs = stein.solve_adjoint_symmetric_schur(Cgs);
+    CHECK(Ys == Ys.transpose());
+    CHECK(Zs == Zs.transpose());
+  }
+  // T alone (SteinBasis::kSchurOnly): the same T, so the same Schur-basis solves to the bit;
+  // the solves that need U refuse.
+  const mt::SteinSolver bare(S, false, mt::SteinBasis::kSchurOnly);
+  CHECK(!bare.has_schur_vectors() && stein.has_schur_vectors());
+  CHECK(bare.eigenvalues() == stein.eigenvalues());
+  CHECK(bare.solve_symmetric_schur(Cgs) == stein.solve_symmetric_schur(Cgs));
+  CHECK(bare.solve_schur(Cgs) == stein.solve_schur(Cgs));
+  CHECK(throws_code([&] { bare.solve(C); }, mt::ErrorCode::kInvalidOption));
+  CHECK(throws_code([&] { bare.to_original(C); }, mt::ErrorCode::kInvalidOption));
+  CHECK(throws_code([&] { bare.schur_vectors(); }, mt::ErrorCode::kInvalidOption));
   // The spectrum, against Eigen's eigensolver (well-separated random eigenvalues; 1e-10
   // is far above their rounding and far below their spacing).
   const Eigen::VectorXcd a = sorted(stein.eigenvalues());

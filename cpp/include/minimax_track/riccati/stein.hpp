@@ -9,7 +9,8 @@
 // Jonsson and Kagstrom's RECSY): O(n^3) once for the factorisation and O(n^3) per right-hand side,
 // all in real arithmetic (the complex Schur form and its solves cost 3-5x as much: issue 14). Used for the
 // Newton refinement of Riccati solutions, their condition estimate and the Lyapunov
-// certificate of stability (linalg/stability.hpp).
+// certificate of stability (linalg/stability.hpp), all with symmetric right-hand sides, for
+// which only the lower blocks are solved (stein_symmetric.cpp: 1.4-1.8x faster at n = 14-200).
 #pragma once
 
 #include <complex>
@@ -19,13 +20,20 @@
 
 namespace mt {
 
+/// What a SteinSolver keeps of the Schur form S = U T U': U too (the equations in S's own
+/// basis), or T alone (the Schur-basis solves, the eigenvalues and norms: the condition
+/// estimate), which costs about 30 % less (issue 14: 250 instead of 340 us at n = 50).
+enum class SteinBasis { kOriginal, kSchurOnly };
+
 class SteinSolver {
  public:
   /// Preconditions: S square and finite, and lambda_i(S) conj(lambda_j(S)) != 1 for all
   /// i, j (true when S is stable). Throws kBreakdown when the Schur form fails, or (unless
   /// allow_singular, for callers that only want the eigenvalues then) when the equation is
-  /// singular to working precision.
-  explicit SteinSolver(const Mat& S, bool allow_singular = false);
+  /// singular to working precision. With SteinBasis::kSchurOnly, solve, solve_adjoint,
+  /// to_schur, to_original and schur_vectors throw kInvalidOption (there is no U).
+  explicit SteinSolver(const Mat& S, bool allow_singular = false,
+                       SteinBasis basis = SteinBasis::kOriginal);
   /// False when the equation is singular to working precision (solve would divide by ~0).
   bool solvable() const { return solvable_; }
   /// W with S' W S - W = C (C n x n).
@@ -37,11 +45,22 @@ class SteinSolver {
   /// callers that only need norms (orthogonally invariant) or chain solves.
   Mat solve_schur(Mat C) const;
   Mat solve_adjoint_schur(Mat C) const;
+  /// The same for a symmetric C, whose solution is symmetric (the certificate's -I, the
+  /// condition estimate's iterates, a Newton step's residual): only the block lower triangle
+  /// is solved, the rest mirrored, about 40 % fewer operations (stein_symmetric.cpp).
+  /// Only C's lower triangle is read; the result is exactly symmetric.
+  Mat solve_symmetric_schur(Mat C) const;
+  Mat solve_symmetric(const Mat& C) const;  // in S's basis, as solve()
+  Mat solve_adjoint_symmetric_schur(Mat C) const;
   /// The change of basis of those equations: U'CU, and back U Y U' (by gemm).
   Mat to_schur(const Mat& C) const;
   Mat to_original(const Mat& Y) const;
   /// The orthogonal factor U of the Schur form.
-  const Mat& schur_vectors() const { return U_; }
+  const Mat& schur_vectors() const {
+    require_vectors();
+    return U_;
+  }
+  bool has_schur_vectors() const { return basis_ == SteinBasis::kOriginal; }
   /// Eigenvalues of S (of the Schur form's diagonal blocks).
   const Eigen::VectorXcd& eigenvalues() const { return lambda_; }
 
@@ -73,6 +92,12 @@ class SteinSolver {
   void solve_adjoint_range(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0,
                            std::size_t b1) const;
   void sweep_adjoint(Mat& Z, std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
+  // The symmetric equations on the diagonal range of blocks [a0, a1) (stein_symmetric.cpp):
+  // the lower blocks solved, the upper ones mirrored.
+  void solve_symmetric_range(Mat& Y, std::size_t a0, std::size_t a1) const;
+  void sweep_symmetric(Mat& Y, std::size_t a0, std::size_t a1) const;
+  void solve_adjoint_symmetric_range(Mat& Z, std::size_t a0, std::size_t a1) const;
+  void sweep_adjoint_symmetric(Mat& Z, std::size_t a0, std::size_t a1) const;
   long end_of(std::size_t b) const { return blocks_[b - 1].start + blocks_[b - 1].size; }
   std::size_t middle_block(std::size_t b0, std::size_t b1) const;
   // How both equations treat a range: swept, or split at block `mid` of its columns or rows.
@@ -81,7 +106,9 @@ class SteinSolver {
     std::size_t mid;
   };
   Split split_of(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const;
+  void require_vectors() const;
   Mat T_, U_, Tt_;
+  SteinBasis basis_;
   std::vector<Block> blocks_;
   std::vector<PairLu> pair_lu_;  // (i, j) at i blocks + j, when kept (stein.cpp)
   Eigen::VectorXcd lambda_;
