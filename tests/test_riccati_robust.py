@@ -196,6 +196,30 @@ def test_input_scaling_changes_neither_solution_nor_verdict(scale):
         assert np.linalg.norm(schur.X - ref.X) <= tol
 
 
+@pytest.mark.parametrize("seed", [1, 5, 12, 29, 44, 98])
+def test_graded_coordinates_never_blame_a_gaussian_B(seed):
+    # A = D A0 D^-1 with D over 1e-50 .. 1e50 and extreme weights: solved or not, the verdict
+    # must not be "not stabilisable" (an InputError about good input: a Gaussian B reaches
+    # every mode). These seeds were so named before the diagnosis tested each mode in A's own
+    # states too (46 of 400 of them).
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 11)); m = int(rng.integers(1, n + 1))
+    A = rng.standard_normal((n, n)); A *= 1.2 / max(abs(np.linalg.eigvals(A)))
+    D = np.diag(10.0 ** rng.integers(-50, 51, n).astype(float))
+    A = D @ A @ np.linalg.inv(D)
+    B = rng.standard_normal((n, m)) * 10.0 ** int(rng.integers(-150, 151))
+    Q = np.eye(n) * 10.0 ** int(rng.integers(-200, 201)); R = np.eye(m) * 10.0 ** int(rng.integers(-200, 201))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", mt.IllConditionedWarning)
+            X, L, G = mt.dare(A, B, Q, R)
+        assert np.all(np.abs(L) < 1)
+    except mt.NumericalError:
+        pass  # honest: these scales defeat both methods
+    except mt.InputError as e:
+        pytest.fail(f"good input called bad: {e}")
+
+
 # ---- degenerate sizes and options ------------------------------------------------------
 
 @pytest.mark.parametrize("call", [

@@ -116,7 +116,7 @@ std::string describe_seen_modes(const CircleSplit& s, long i, long j, double rto
     const cd lambda = es.values(k);
     if (lambda.imag() < 0.0) continue;
     const Eigen::VectorXcd x = s.Qo.cast<cd>() * V.col(k);
-    const Mode md{lambda, x.cwiseAbs() / x.norm()};
+    const Mode md{lambda, x.cwiseAbs() / x.norm(), x / x.norm()};
     all.push_back(md);
     if (modal && std::abs((W.row(k) * b)(0)) >
                      rtol * W.row(k).norm() * b.norm() &&

@@ -13,13 +13,13 @@ namespace mt {
 
 namespace {
 
-// |entries| of a basis of the null space W (n x d, orthonormal columns) that does not depend
+// A basis of the null space W (n x d, orthonormal columns) that does not depend
 // on the SVD's arbitrary choice within it: the reduced column echelon form on the d states
 // that column-pivoted QR picks (each vector 1 on its own state, 0 on the others', so that an
 // unreachable pair along u and v is named "u" and "v"), unit vectors in the states' order.
-std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
+std::vector<CVec> canonical_vectors(const Eigen::MatrixXcd& W) {
   const long d = W.cols();
-  if (d == 1) return {W.col(0).cwiseAbs()};
+  if (d == 1) return {W.col(0)};  // unit already
   Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(W.transpose());
   std::vector<long> piv(d);
   for (long j = 0; j < d; ++j) piv[j] = qr.colsPermutation().indices()(j);
@@ -27,8 +27,8 @@ std::vector<Vec> canonical_directions(const Eigen::MatrixXcd& W) {
   Eigen::MatrixXcd Wp(d, d);
   for (long j = 0; j < d; ++j) Wp.row(j) = W.row(piv[j]);
   const Eigen::MatrixXcd E = W * ComplexLu(Wp).inverse();
-  std::vector<Vec> out;
-  for (long j = 0; j < d; ++j) out.push_back(E.col(j).cwiseAbs() / std::max(E.col(j).norm(), 1e-300));
+  std::vector<CVec> out;
+  for (long j = 0; j < d; ++j) out.push_back(E.col(j) / std::max(E.col(j).norm(), 1e-300));
   return out;
 }
 
@@ -105,7 +105,7 @@ std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const 
     if (null.empty()) continue;
     CMat W(n, long(null.size()));
     for (size_t j = 0; j < null.size(); ++j) W.col(long(j)) = U2 * d.V.col(null[j]);
-    for (const Vec& d : canonical_directions(W)) modes.push_back({mu, d});
+    for (CVec& w : canonical_vectors(W)) modes.push_back({mu, w.cwiseAbs(), std::move(w)});
   }
   return modes;
 }

@@ -28,21 +28,33 @@ std::string diagnose_modes(const Mat& A, const Mat& B, const Mat& Q, double circ
   const Mat Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
   const Mat Bb = d.cwiseInverse().asDiagonal() * B;
   const Mat Qb = d.asDiagonal() * Q * d.asDiagonal();
-  auto back = [](std::vector<Mode> modes, const Vec& scale) {  // directions in A's states
+  // Each mode found is mapped back to A's states and kept only if its w also passes the test
+  // in them: ||w^H M|| <= rtol max(1, ||Ab||) ||M|| for the unit w (M = B or Q). The balanced
+  // coordinates give accurate eigenvectors, but a B of full rank can be graded there by D^-1
+  // (entries 1e92 .. 1e161 from a B whose singular values are all near 1e115), so that a mode
+  // along its small rows looks unreached; in A's states the same w meets B at 7 % of ||B||.
+  // Naming a mode unreached is an InputError, so it must hold in both.
+  const double rtol = tol.mode_rank * std::max(1.0, Ab.norm());
+  auto back = [rtol](std::vector<Mode> modes, const Vec& scale, const Mat& M) {
+    std::vector<Mode> kept;
+    const double mn = M.size() ? frobenius_norm(M) : 0.0;
+    const CMat unit = mn > 0.0 ? CMat((M / mn).cast<std::complex<double>>()) : CMat();
     for (Mode& md : modes) {
-      md.direction = md.direction.cwiseProduct(scale);
-      md.direction /= std::max(md.direction.stableNorm(), 1e-300);  // scales reach 1e150
+      md.vector = md.vector.cwiseProduct(scale);
+      md.vector /= std::max(md.vector.stableNorm(), 1e-300);  // scales reach 1e150
+      md.direction = md.vector.cwiseAbs();
+      if (!(mn > 0.0) || (md.vector.adjoint() * unit).norm() <= rtol) kept.push_back(std::move(md));
     }
-    return modes;
+    return kept;
   };
   const SchurForm schur = schur_form(Ab);  // one for both tests
-  auto unstab = back(unreachable_modes(Ab, schur, Bb, 1.0 - circle, tol.mode_rank), d.cwiseInverse());
+  auto unstab = back(unreachable_modes(Ab, schur, Bb, 1.0 - circle, tol.mode_rank), d.cwiseInverse(), B);
   if (!unstab.empty())
     out = "(A, B) is not stabilisable: " + std::to_string(unstab.size()) +
           " mode(s) with |lambda| >= 1 that B does not reach (" + describe_modes(unstab, {}) + ")";
   std::vector<Mode> blind;
   for (const Mode& md : back(unreachable_modes(Ab.transpose(), transposed(schur), Qb, 1.0 - circle,
-                                               tol.mode_rank), d))
+                                               tol.mode_rank), d, Q))
     if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle) blind.push_back(md);
   if (!blind.empty())
     out += (out.empty() ? "" : "; ") + std::to_string(blind.size()) +

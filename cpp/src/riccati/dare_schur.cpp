@@ -24,18 +24,35 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
   // infinite eigenvalues; its orthogonal complement compresses the pencil to 2n x 2n.
   Mat Cc = Mat::Identity(2 * n + m, 2 * n);  // (2n + m) x 2n, orthonormal complement
   if (m > 0) {  // (Eigen's QR of a matrix without columns is not defined)
+    // The rank, which decides "no solution", is tested with each block and then each column
+    // scaled by a power of 2 to max |entry| ~ 1 (exact; the rank does not change): relative
+    // to the stack's norm, a B of 1e150 graded over 1e+-50 was "rank 1 < m = 2" beside R = I,
+    // and R + B'XB is I at X = 0. A v that each block nearly annihilates relative to its own
+    // size, in any scaling of the inputs, is what makes R + B'XB singular for every X. Also no
+    // squared column norm over- or underflows (R = 1e200 was "rank 0").
+    const Mat Sm = S.size() ? Mat(-S) : Mat::Zero(n, m);
+    Mat Zb(2 * n + m, m);
+    Zb << B, Sm, R;
+    auto unit = [](Mat M) {
+      scale_by_power_of_two(M, -magnitude_exponent(M));
+      return M;
+    };
+    Zb.topRows(n) = unit(Zb.topRows(n));
+    Zb.middleRows(n, n) = unit(Zb.middleRows(n, n));
+    Zb.bottomRows(m) = unit(Zb.bottomRows(m));
+    for (long j = 0; j < m; ++j) Zb.col(j) = unit(Zb.col(j));
+    Eigen::ColPivHouseholderQR<Mat> rank_qr(Zb);
+    rank_qr.setThreshold(1e3 * std::numeric_limits<double>::epsilon());
+    if (rank_qr.rank() < m)
+      throw Error(ErrorCode::kAssumption,
+                  "[B; -S; R] has rank " + std::to_string(rank_qr.rank()) + " < m = " + std::to_string(m) +
+                      ": R + B'XB is singular for every X, the DARE has no solution");
+    // The compression needs the range of the stack itself (the pencil's columns), scaled as
+    // a whole (exact, the range does not change).
     Mat Z(2 * n + m, m);
-    Z << B, (S.size() ? Mat(-S) : Mat::Zero(n, m)), R;
-    // Scaled by a power of 2 to max |entry| ~ 1 (exact; the rank and the range do not
-    // change): the QR's squared column norms overflow beyond ~1e154 (R = 1e200 came out as
-    // rank 0, "singular for every X", for a solvable equation) and underflow below ~1e-154.
+    Z << B, Sm, R;
     scale_by_power_of_two(Z, -magnitude_exponent(Z));
     Eigen::ColPivHouseholderQR<Mat> qr(Z);
-    qr.setThreshold(1e3 * std::numeric_limits<double>::epsilon());
-    if (qr.rank() < m)
-      throw Error(ErrorCode::kAssumption,
-                  "[B; -S; R] has rank " + std::to_string(qr.rank()) + " < m = " + std::to_string(m) +
-                      ": R + B'XB is singular for every X, the DARE has no solution");
     Cc = Mat(qr.householderQ()).rightCols(2 * n);
   }
 

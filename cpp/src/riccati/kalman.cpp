@@ -48,7 +48,7 @@ std::string describe_marginal(const std::vector<MarginalMode>& modes,
   for (const char* kind : {"undetectable", "unexcited"}) {
     std::vector<Mode> sel;
     for (const auto& md : modes)
-      if (md.kind == kind) sel.push_back({md.eigenvalue, md.direction});
+      if (md.kind == kind) sel.push_back({md.eigenvalue, md.direction, CVec()});  // for naming
     if (sel.empty()) continue;
     if (os.tellp() > 0) os << "; ";
     os << sel.size() << " " << kind << " (" << describe_modes(sel, names) << ")";

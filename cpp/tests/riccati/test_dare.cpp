@@ -156,6 +156,54 @@ MT_TEST_MAIN {
     const std::string cause = mt::diagnose_problem(A, B, Mat::Identity(3, 3), mt_test::scalar(1.0), Mat(), 1e-8);
     CHECK(cause.find("(A, B) is not stabilisable: 1 mode(s)") == 0 && cause.find("lambda = 2") != std::string::npos);
   }
+  // Graded coordinates (a fuzz: A = D A0 D^-1 with D over 1e-50 .. 1e50, B Gaussian times
+  // 1e-150 .. 1e150): the balancing's D^-1 grades B as well, and modes along its small rows
+  // looked unreached there, so 46 of 400 such systems were named "not stabilisable" (an
+  // InputError) though a Gaussian B reaches every mode. A mode is now named only if its w
+  // also fails the test in A's own states. Truly unreached modes, permuted and graded the
+  // same way, are still named every time; before, the pencil's rank test of [B; -S; R]
+  // relative to the stack's norm took the blame in 21 and 80 of 300 ("rank 1 < m = 2" beside
+  // R = I, and R + B'XB = I at X = 0), a wrong reason given for a right verdict.
+  {
+    std::mt19937 gen(7);
+    std::uniform_int_distribution<int> grade(-50, 50), bscale(-150, 150);
+    auto graded = [&](long n) {
+      mt::Vec g(n);
+      for (long i = 0; i < n; ++i) g(i) = std::pow(10.0, grade(gen));
+      return g;
+    };
+    for (int trial = 0; trial < 60; ++trial) {
+      const long n = 2 + trial % 9, m = 1 + (trial / 9) % n;
+      const Mat A0 = mt_test::random_stable(n, gen, 1.2);  // scaled to spectral radius 1.2
+      const mt::Vec g = graded(n);
+      const Mat A = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal();
+      const Mat B = mt_test::gaussian(n, m, gen) * std::pow(10.0, bscale(gen));
+      const std::string cause = mt::diagnose_problem(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat(), 1e-8);
+      CHECK(cause.find("not stabilisable") == std::string::npos);
+    }
+    for (int trial = 0; trial < 40; ++trial) {
+      // [A11 A12; 0 A22], B = [B1; 0]: A22's modes (radius 1.3) are unreached.
+      const long n = 3 + trial % 8, k = 1 + trial % (n - 1), m = 1 + trial % (n - k);
+      Mat A0 = mt_test::gaussian(n, n, gen);
+      A0.bottomLeftCorner(k, n - k).setZero();
+      A0.topLeftCorner(n - k, n - k) = mt_test::random_stable(n - k, gen, 0.8);
+      A0.bottomRightCorner(k, k) = mt_test::random_stable(k, gen, 1.3);
+      Mat B0 = Mat::Zero(n, m);
+      B0.topRows(n - k) = mt_test::gaussian(n - k, m, gen);
+      const mt::Vec g = graded(n);
+      const Mat A = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal();
+      const Mat B = g.asDiagonal() * B0 * std::pow(10.0, bscale(gen) / 2);
+      const std::string cause = mt::diagnose_problem(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat(), 1e-8);
+      CHECK(cause.find("(A, B) is not stabilisable") == 0);
+      std::string pencil = "solved";
+      try {
+        mt::dare_pencil(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat());
+      } catch (const mt::Error& e) {
+        pencil = e.what();
+      }
+      CHECK(pencil.find("[B; -S; R] has rank") == std::string::npos);
+    }
+  }
   // The Schur method's rank test of [B; -S; R] at large scales: squared column norms of
   // R = 1e200 overflowed and a full-rank [B; R] came out as rank 0 ("R + B'XB is singular for
   // every X", an InputError about a solvable equation; 25 of 300 fuzz cases). Scaled by a

@@ -14,6 +14,7 @@ namespace mt {
 struct Mode {
   std::complex<double> eigenvalue;  ///< one of a conjugate pair (imaginary part >= 0)
   Vec direction;  ///< |entries| of a unit left null vector w: w^H [lambda I - A, B] = 0
+  CVec vector;    ///< that w itself (unit 2-norm), for tests of w^H B in other coordinates
 };
 
 /// Modes of A with |lambda| >= min_modulus that B does not reach, tested on one complex Schur
