@@ -47,7 +47,7 @@ void check_rank(const Mat& X, long want, const std::string& what, const Toleranc
 void check_assumptions(const Plant& pl, const Tolerances& tol, Design& D) {
   check_rank(pl.G, pl.nd(), "G of full column rank", tol, D, CheckName::kRankG);
   check_rank(pl.Cr, pl.r(), "rank Cr = r", tol, D, CheckName::kRankCr);
-  auto unstab = unreachable_modes(pl.A, pl.B, 1.0 - tol.circle, tol.mode_rank);
+  auto unstab = ModeTests(pl.A).unreachable(pl.B, 1.0 - tol.circle, tol.mode_rank);  // any units
   D.add(CheckName::kUncontrollableUnstableModes, double(unstab.size()), 0.0, unstab.empty(),
         "modes of A with |lambda| >= 1 that B does not reach");
   if (!unstab.empty())

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/blas.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -108,6 +109,44 @@ std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const 
     for (CVec& w : canonical_vectors(W)) modes.push_back({mu, w.cwiseAbs(), std::move(w)});
   }
   return modes;
+}
+
+namespace {
+
+// The modes found on the balanced system with their w mapped back to A's states (w = scale
+// .* w_b, unit again), kept when ||w^H M|| <= tol ||M|| there too (ModeTests).
+std::vector<Mode> confirmed(std::vector<Mode> modes, const Vec& scale, const Mat& M, double tol) {
+  std::vector<Mode> kept;
+  const double mn = M.size() ? frobenius_norm(M) : 0.0;
+  const CMat unit = mn > 0.0 ? CMat((M / mn).cast<std::complex<double>>()) : CMat();
+  for (Mode& md : modes) {
+    md.vector = md.vector.cwiseProduct(scale);
+    md.vector /= std::max(md.vector.stableNorm(), 1e-300);  // scales reach 1e150
+    md.direction = md.vector.cwiseAbs();
+    if (!(mn > 0.0) || (md.vector.adjoint() * unit).norm() <= tol) kept.push_back(std::move(md));
+  }
+  return kept;
+}
+
+}  // namespace
+
+ModeTests::ModeTests(const Mat& A) : d_(balancing_scales(A)) {
+  Ab_ = d_.cwiseInverse().asDiagonal() * A * d_.asDiagonal();
+  schur_ = schur_form(Ab_);
+}
+
+std::vector<Mode> ModeTests::unreachable(const Mat& B, double min_modulus, double rtol) const {
+  // (Ab, D^-1 B): left null vectors w_b of the balanced pair are D w of A's.
+  const Mat Bb = d_.cwiseInverse().asDiagonal() * B;
+  return confirmed(unreachable_modes(Ab_, schur_, Bb, min_modulus, rtol), d_.cwiseInverse(), B,
+                   rtol * std::max(1.0, Ab_.norm()));
+}
+
+std::vector<Mode> ModeTests::unobservable(const Mat& C, double min_modulus, double rtol) const {
+  // (A', C') balanced: Ab' = D A' D^-1 with inputs D C'; its w_b are D^-1 w of A''s.
+  const Mat Ct = d_.asDiagonal() * C.transpose();
+  return confirmed(unreachable_modes(Ab_.transpose(), transposed(schur_), Ct, min_modulus, rtol), d_,
+                   C.transpose(), rtol * std::max(1.0, Ab_.norm()));
 }
 
 std::string describe_modes(const std::vector<Mode>& modes, const std::vector<std::string>& names) {

@@ -60,13 +60,12 @@ std::vector<MarginalMode> filter_marginal_modes(const Mat& A, const Mat& C, cons
                                                 const Tolerances& tol) {
   const double circle_tol = tol.circle, rtol = tol.mode_rank;
   std::vector<MarginalMode> modes;
-  const SchurForm schur = schur_form(A);  // one for both tests
+  const ModeTests tests(A);  // one balanced Schur form for both tests
   // Undetectable from C: unreachable modes of (A', C').
-  for (const auto& md : unreachable_modes(A.transpose(), transposed(schur), C.transpose(),
-                                          1.0 - circle_tol, rtol))
+  for (const auto& md : tests.unobservable(C, 1.0 - circle_tol, rtol))
     modes.push_back({md.eigenvalue, "undetectable", md.direction});
   // Not excited by the process noise, on the unit circle: unreachable modes of (A, Qp).
-  for (const auto& md : unreachable_modes(A, schur, Qp, 1.0 - circle_tol, rtol))
+  for (const auto& md : tests.unreachable(Qp, 1.0 - circle_tol, rtol))
     if (std::abs(std::abs(md.eigenvalue) - 1.0) <= circle_tol)
       modes.push_back({md.eigenvalue, "unexcited", md.direction});
   return modes;

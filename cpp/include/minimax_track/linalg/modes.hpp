@@ -42,6 +42,31 @@ SchurForm transposed(const SchurForm& s);
 std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const Mat& B,
                                     double min_modulus, double rtol = 1e-8);
 
+/// The PBH tests of one A against several matrices, for A in any units. A is balanced
+/// first, Ab = D^-1 A D (linalg/balance.hpp: powers of 2, exact), and Ab's complex Schur form
+/// made once: its eigenvalues are accurate to ||Ab||, where an A graded over 1e+-50 gave
+/// eigenvalues of 1e12-1e46 for a radius of 0.5 unbalanced. A mode found on the balanced
+/// system is kept only if its unit w, mapped back to A's states, also passes the test there
+/// (||w^H M|| <= rtol max(1, ||Ab||) ||M||): D grades M too, and a B of full rank graded by
+/// D^-1 left modes along its small rows looking unreached (46 of 400 graded systems with a
+/// Gaussian B). A mode named is a claim about the caller's data, so it must hold in both.
+class ModeTests {
+ public:
+  /// Preconditions: A square and finite. Throws kBreakdown when the Schur form fails.
+  explicit ModeTests(const Mat& A);
+  /// Modes with |lambda| >= min_modulus that B (n x m) does not reach; directions and
+  /// vectors are left null vectors in A's states.
+  std::vector<Mode> unreachable(const Mat& B, double min_modulus, double rtol) const;
+  /// Modes with |lambda| >= min_modulus that C (p x n) does not see: the unreachable modes
+  /// of (A', C'), with right eigenvectors v (C v = 0) as directions.
+  std::vector<Mode> unobservable(const Mat& C, double min_modulus, double rtol) const;
+
+ private:
+  Vec d_;
+  Mat Ab_;
+  SchurForm schur_;
+};
+
 /// "lambda = 1 along x0 x1; ..." for messages: each mode's eigenvalue and the (at most
 /// four) states its direction weighs more than 0.1, named by `names` (x<i> past its end).
 std::string describe_modes(const std::vector<Mode>& modes, const std::vector<std::string>& names);
