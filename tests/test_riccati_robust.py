@@ -220,6 +220,29 @@ def test_graded_coordinates_never_blame_a_gaussian_B(seed):
         pytest.fail(f"good input called bad: {e}")
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_states_in_units_far_apart_are_solved(seed):
+    # A Gaussian plant in states whose units are up to 1e12 apart (x = g x0), LQR weights
+    # Q = I, R = I. As given, cond(I + G H) reached 1e20-1e34 and the Cayley transform was
+    # singular; the balanced equation is solved. The check is made in the plant's own
+    # coordinates with a measure no diagonal scaling changes: the componentwise relative
+    # residual (1e-10: measured at 1e-16), and the loop's eigenvalues there.
+    rng = np.random.default_rng(seed)
+    n, m = 6, 2
+    A0 = rng.standard_normal((n, n)); A0 *= 1.05 / max(abs(np.linalg.eigvals(A0)))
+    B0 = rng.standard_normal((n, m))
+    g = 10.0 ** rng.uniform(-6, 6, n)
+    A, B = g[:, None] * A0 / g, g[:, None] * B0
+    X, L, G = mt.dare(A, B, np.eye(n), np.eye(m))
+    X0, K0, Q0 = g[:, None] * X * g, G * g, np.diag(g ** 2)
+    W = np.linalg.inv(np.eye(m) + B0.T @ X0 @ B0); AXB = A0.T @ X0 @ B0
+    res = A0.T @ X0 @ A0 - X0 - AXB @ W @ AXB.T + Q0
+    size = abs(A0.T) @ abs(X0) @ abs(A0) + abs(X0) + abs(AXB) @ abs(W) @ abs(AXB.T) + abs(Q0)
+    assert np.max(abs(res) / size) <= 1e-10
+    assert max(abs(np.linalg.eigvals(A0 - B0 @ K0))) < 1
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(A0 - B0 @ K0)), np.sort_complex(L), atol=1e-8)
+
+
 # ---- degenerate sizes and options ------------------------------------------------------
 
 @pytest.mark.parametrize("call", [

@@ -10,6 +10,7 @@
 #include "minimax_track/linalg/factorizations.hpp"
 #include "minimax_track/linalg/stability.hpp"
 #include "minimax_track/linalg/validate.hpp"
+#include "minimax_track/riccati/dare_balance.hpp"
 #include "minimax_track/riccati/dare_condition.hpp"
 #include "minimax_track/riccati/dare_control.hpp"
 #include "minimax_track/riccati/dare_diagnose.hpp"
@@ -41,6 +42,10 @@ constexpr double kConditionRadius = 1e-4;
 // An eigenvalue closer to the circle than this many first-order errors is checked against
 // the data's unit-circle modes.
 constexpr double kAmbiguity = 100.0;
+// A verified solution whose equation has a condition estimate above this (fewer than ~4
+// digits) is solved again in balanced coordinates when its states are badly scaled, and the
+// better conditioned of the two is returned.
+constexpr double kBalanceCondition = 1e12;
 // Newton steps at most (each at least halves the residual when accepted).
 constexpr int kMaxRefinements = 3;
 
@@ -355,41 +360,92 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
   auto note = [&](const std::string& why) { reasons += (reasons.empty() ? "" : "; ") + why; };
   if (plan.front() == DareMethod::kSchur && opt.method == DareMethod::kAuto)
     note("R has condition number " + fmt(cond_r) + " (singular or too badly conditioned to invert)");
-  for (DareMethod method : plan) {
-    DareResult res;
-    try {
-      if (method == DareMethod::kDoubling) {
-        if (!(cond_r < kDoublingMaxCondR * 1e4))
-          throw Error(ErrorCode::kBreakdown, "R is singular to working precision (condition " + fmt(cond_r) + ")");
-        // Remove the cross term: A - B R^-1 S', Q - S R^-1 S'; G = B R^-1 B'.
-        Lu Rlu(R);
-        Mat Ad = A, Qd = Q;
-        if (Sx.size()) {
-          Ad -= B * Rlu.solve_rhs_transposed(Sx);
-          Qd -= Sx * Rlu.solve_rhs_transposed(Sx);
-          symmetrize(Qd);
-        }
-        Mat G = m ? Mat(B * Rlu.solve_rhs_transposed(B)) : Mat::Zero(n, n);
-        symmetrize(G);
-        run_doubling(Ad, G, Qd, opt, res);
-      } else {
-        PencilSolution ps = dare_pencil(A, B, Q, R, Sx);
-        res.X = ps.X;
-        res.method = "schur";
-        res.closed_loop_radius = INFINITY;
+  // A method's candidate X for the data (a, b, q, s); throws why it has none.
+  auto candidate = [&](DareMethod method, const Mat& a, const Mat& b, const Mat& q, const Mat& s,
+                       DareResult& res) {
+    if (method == DareMethod::kDoubling) {
+      if (!(cond_r < kDoublingMaxCondR * 1e4))
+        throw Error(ErrorCode::kBreakdown, "R is singular to working precision (condition " + fmt(cond_r) + ")");
+      // Remove the cross term: A - B R^-1 S', Q - S R^-1 S'; G = B R^-1 B'.
+      Lu Rlu(R);
+      Mat Ad = a, Qd = q;
+      if (s.size()) {
+        Ad -= b * Rlu.solve_rhs_transposed(s);
+        Qd -= s * Rlu.solve_rhs_transposed(s);
+        symmetrize(Qd);
       }
-    } catch (const Error& e) {
-      if (e.code() == ErrorCode::kCancelled || is_input_error(e.code())) throw;
-      note(std::string(method == DareMethod::kDoubling ? "doubling" : "schur") + ": " + e.what());
-      continue;
+      Mat G = m ? Mat(b * Rlu.solve_rhs_transposed(b)) : Mat::Zero(n, n);
+      symmetrize(G);
+      run_doubling(Ad, G, Qd, opt, res);
+    } else {
+      res.X = dare_pencil(a, b, q, R, s).X;
+      res.method = "schur";
+      res.closed_loop_radius = INFINITY;
     }
-    std::string why;
-    if (finish(A, B, Q, R, Sx, opt, res, why)) {
+  };
+  // Each method on the data as given, then, if none succeeded (or the solution's equation is
+  // too ill-conditioned to trust, kBalanceCondition) and the states are badly scaled, on the
+  // balanced data (riccati/dare_balance.hpp, exact: X = D^-1 X_b D^-1). A candidate is
+  // refined and verified (finish) where it was found: in A's own states the closed loop of a
+  // graded A has a Schur form rounding defeats (eigenvalues of 48 for a radius of 0.97) and
+  // no Lyapunov certificate; stability is a similarity invariant, and the balanced loop is
+  // exactly similar. The balanced X is then also checked on the equation as given.
+  std::unique_ptr<DareResult> as_given;  // verified, but with condition > kBalanceCondition
+  for (int pass = 0; pass < 2; ++pass) {
+    Vec scales;
+    Mat Ab = A, Bb = B, Qb = Q, Sb = Sx;
+    if (pass == 1) {
+      scales = dare_balancing_scales(A, B, Q, R, Sx);
+      if (scales.maxCoeff() == 1.0 && scales.minCoeff() == 1.0) break;  // balanced already
+      const auto D = scales.asDiagonal();
+      const auto Di = scales.cwiseInverse().asDiagonal();
+      Ab = Di * A * D;
+      Bb = Di * B;
+      Qb = D * Q * D;
+      if (Sx.size()) Sb = D * Sx;
+      if (!all_finite(Ab) || !all_finite(Bb) || !all_finite(Qb) || !all_finite(Sb)) break;
+    }
+    const std::string where = pass == 1 ? "balanced " : "";
+    for (DareMethod method : plan) {
+      DareResult res;
+      try {
+        candidate(method, Ab, Bb, Qb, Sb, res);
+      } catch (const Error& e) {
+        if (e.code() == ErrorCode::kCancelled || is_input_error(e.code())) throw;
+        note(where + (method == DareMethod::kDoubling ? "doubling" : "schur") + ": " + e.what());
+        continue;
+      }
+      std::string why;
+      if (!finish(Ab, Bb, Qb, R, Sb, opt, res, why)) {
+        note(where + why);
+        continue;
+      }
+      if (pass == 0 && res.condition > kBalanceCondition) {
+        res.fallback_reason = reasons;
+        as_given = std::make_unique<DareResult>(std::move(res));
+        break;  // try the balanced equation too
+      }
+      if (pass == 1) {
+        const auto Di = scales.cwiseInverse().asDiagonal();
+        res.X = Di * res.X * Di;
+        const DareEvaluation ev = evaluate_dare(A, B, Q, R, Sx, res.X);
+        if (!(ev.residual <= opt.residual_tol)) {
+          note(where + res.method + ": relative residual on the equation as given " + fmt(ev.residual) +
+               " > " + fmt(opt.residual_tol));
+          continue;
+        }
+        if (as_given && !(res.condition < as_given->condition)) break;
+        res.residual = ev.residual;
+        res.gain = ev.K;
+        note("solved with the states rescaled by 2^" + std::to_string(std::ilogb(scales.minCoeff())) +
+             " .. 2^" + std::to_string(std::ilogb(scales.maxCoeff())) + " (the condition is that equation's" +
+             (as_given ? "; as given it was " + fmt(as_given->condition) : std::string()) + ")");
+      }
       res.fallback_reason = reasons;
       return res;
     }
-    note(why);
   }
+  if (as_given) return std::move(*as_given);
   // No method found a verified stabilising solution: name the modes responsible if we can.
   const Tolerances tol;
   const std::string cause = diagnose_problem(A, B, Q, R, Sx, tol.on_circle);

@@ -204,6 +204,44 @@ MT_TEST_MAIN {
       CHECK(pencil.find("[B; -S; R] has rank") == std::string::npos);
     }
   }
+  // States in units far apart: A = g A0 g^-1, B = g B0 with g over 1e-6 .. 1e6 (a Gaussian
+  // plant), Q = I, R = I. Neither method solved most of them as given (cond(I + G H) ~
+  // 1e20-1e34, the Cayley transform singular to working precision), and the two they solved
+  // had condition estimates of 1e14-1e17; the balanced equation (dare_balance.hpp) is solved
+  // and verified where it is well scaled. Checked independently in the plant's coordinates
+  // x0 = g^-1 x: X0 = g X g has a componentwise relative residual at rounding level (a
+  // measure no diagonal scaling changes; 1e-10 is a million times what was measured) and
+  // closes a stable loop A0 - B0 K0, K0 = K g, whose eigenvalues are accurate there.
+  {
+    std::mt19937 gen(17);
+    std::uniform_real_distribution<double> grade(-6.0, 6.0);
+    int rescaled = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+      const long n = 4 + trial % 5, m = 1 + trial % 2;
+      const Mat A0 = mt_test::random_stable(n, gen, 1.05), B0 = mt_test::gaussian(n, m, gen);
+      mt::Vec g(n);
+      for (long i = 0; i < n; ++i) g(i) = std::pow(10.0, grade(gen));
+      const Mat A = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal(), B = g.asDiagonal() * B0;
+      mt::DareResult r;
+      try {
+        r = mt::solve_dare(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat(), mt::DareOptions());
+      } catch (const mt::Error& e) {
+        CHECK(false);  // no stabilising solution found
+        continue;
+      }
+      rescaled += r.fallback_reason.find("solved with the states rescaled") != std::string::npos;
+      const Mat X0 = g.asDiagonal() * r.X * g.asDiagonal(), K0 = r.gain * g.asDiagonal();
+      const Mat Q0 = g.cwiseAbs2().asDiagonal();
+      const Mat W = (Mat::Identity(m, m) + B0.transpose() * X0 * B0).inverse(), AXB = A0.transpose() * X0 * B0;
+      const Mat res = A0.transpose() * X0 * A0 - X0 - AXB * W * AXB.transpose() + Q0;
+      const Mat size = A0.cwiseAbs().transpose() * X0.cwiseAbs() * A0.cwiseAbs() + X0.cwiseAbs() +
+                       AXB.cwiseAbs() * W.cwiseAbs() * AXB.cwiseAbs().transpose() + Q0.cwiseAbs();
+      const double componentwise = res.cwiseAbs().cwiseQuotient(size).maxCoeff();
+      CHECK(componentwise <= 1e-10);
+      CHECK(mt::spectral_radius(A0 - B0 * K0) < 1.0);
+    }
+    CHECK(rescaled >= 6);  // most of them need the balancing (measured: all 12)
+  }
   // The Schur method's rank test of [B; -S; R] at large scales: squared column norms of
   // R = 1e200 overflowed and a full-rank [B; R] came out as rank 0 ("R + B'XB is singular for
   // every X", an InputError about a solvable equation; 25 of 300 fuzz cases). Scaled by a
