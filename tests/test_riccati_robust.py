@@ -243,6 +243,23 @@ def test_states_in_units_far_apart_are_solved(seed):
     assert np.allclose(np.sort_complex(np.linalg.eigvals(A0 - B0 @ K0)), np.sort_complex(L), atol=1e-8)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_filter_in_states_far_apart_is_solved(seed):
+    # The dual: a Gaussian (A0, C0) in states x = g x0, g over 1e-8 .. 1e8. Before, 96 of
+    # 100 such filters were refused as "undetectable" (the PBH test on the unbalanced A).
+    rng = np.random.default_rng(seed)
+    n, p = 6, 2
+    A0 = rng.standard_normal((n, n)); A0 *= 1.05 / max(abs(np.linalg.eigvals(A0)))
+    C0, G0 = rng.standard_normal((p, n)), rng.standard_normal((n, 2))
+    g = 10.0 ** rng.uniform(-8, 8, n)
+    A, C, G = g[:, None] * A0 / g, C0 / g, g[:, None] * G0
+    L, P, E = mt.dlqe(A, G, C, np.eye(2), np.eye(p))
+    assert max(abs(E)) < 1
+    # the predictor's loop in the plant's coordinates: A0 - L0 C0, L0 = g^-1 L
+    L0 = L / g[:, None]
+    assert max(abs(np.linalg.eigvals(A0 - L0 @ C0))) < 1
+
+
 # ---- degenerate sizes and options ------------------------------------------------------
 
 @pytest.mark.parametrize("call", [

@@ -3,6 +3,7 @@
 #include <complex>
 #include <string>
 
+#include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/francis_schur.hpp"
 
@@ -53,13 +54,46 @@ int eigen_options(bool vectors) {
 
 }  // namespace
 
+namespace {
+
+// Whether some state's off-diagonal column and row differ by more than kImbalance (1-norms,
+// one pass): then the Schur form's eigenvalues are accurate only to ||A||, not to the
+// balanced ||D^-1 A D||. A predictor loop in states 1e16 apart gave an eigenvalue of 529 for
+// a spectral radius below 1.
+constexpr double kImbalance = 16.0;
+bool badly_scaled(const Mat& A) {
+  const long n = A.rows();
+  Vec col = Vec::Zero(n), row = Vec::Zero(n);
+  for (long j = 0; j < n; ++j)
+    for (long i = 0; i < n; ++i)
+      if (i != j) {
+        const double v = std::abs(A(i, j));
+        col(j) += v;
+        row(i) += v;
+      }
+  for (long i = 0; i < n; ++i)
+    if (col(i) > 0.0 && row(i) > 0.0 && (col(i) > kImbalance * row(i) || row(i) > kImbalance * col(i)))
+      return true;
+  return false;
+}
+
+}  // namespace
+
 CVec eigenvalues(const Mat& A, const char* what) {
-  // The Schur form's diagonal: francis_schur's sweeps are about twice as fast as the
-  // RealSchur inside EigenSolver at these sizes; EigenSolver stays the fallback.
+  // Balanced first when badly scaled, as LAPACK's dgeev (numpy's eigvals) does: an exact
+  // similarity (powers of 2, linalg/balance.hpp). Then the Schur form's diagonal:
+  // francis_schur's sweeps are about twice as fast as the RealSchur inside EigenSolver at
+  // these sizes; EigenSolver stays the fallback.
+  Mat Ab;
+  if (A.rows() > 1 && all_finite(A) && badly_scaled(A)) {
+    const Vec d = balancing_scales(A);
+    Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
+  }
+  const Mat& S = Ab.size() ? Ab : A;
   Mat T;
-  if (A.rows() <= kFrancisMaxSize && francis_schur(A, T, nullptr)) return schur_eigenvalues(T);
-  Eigen::EigenSolver<Mat> es(A, /*computeEigenvectors=*/false);
-  check(es, what, A.rows());
+  if (S.rows() <= kFrancisMaxSize && francis_schur(S, T, nullptr)) return schur_eigenvalues(T);
+  Eigen::EigenSolver<Mat> es(S, /*computeEigenvectors=*/false);
+  check(es, what, S.rows());
   return es.eigenvalues();
 }
 

@@ -125,5 +125,22 @@ MT_TEST_MAIN {
                           &code);
   CHECK(code == mt::ErrorCode::kNoConvergence && msg.find("Q2") != std::string::npos);
   CHECK(std::isinf(mt::spectral_radius(bad)));  // no claim of stability
+  // A badly scaled matrix (states 1e16 apart: D A0 D^-1, D over 1e-8 .. 1e8) is balanced
+  // first, as LAPACK's dgeev does: its eigenvalues are A0's to rounding of ||A0||. Unbalanced,
+  // the Schur form's error is eps ||D A0 D^-1|| ~ 1e-1, and a predictor loop's came out as
+  // 529 for a spectral radius below 1.
+  for (int trial = 0; trial < 6; ++trial) {
+    const long n = 5 + trial;
+    const Mat A0 = mt_test::random_stable(n, gen, 0.9);
+    mt::Vec g(n);
+    for (long i = 0; i < n; ++i) g(i) = std::pow(10.0, -8.0 + 16.0 * double(i) / double(n - 1));
+    const Mat A1 = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal();
+    const mt::CVec want = mt::eigenvalues(A0, "A0"), got = mt::eigenvalues(A1, "A1");
+    // each eigenvalue of A1 is one of A0's, to 1e-10 ||A0|| (measured: rounding, ~1e-15)
+    double worst = 0.0;
+    for (long i = 0; i < n; ++i) worst = std::max(worst, (want.array() - got(i)).abs().minCoeff());
+    CHECK(worst <= 1e-10 * A0.norm());
+    CHECK(mt::spectral_radius(A1) < 0.9 + 1e-10);
+  }
   return mt_test::report();
 }
