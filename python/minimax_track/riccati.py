@@ -2,12 +2,16 @@
 
 The C++ core solves by the structure-preserving doubling algorithm and, when doubling
 breaks down or R is singular or badly conditioned, by the Schur method on the extended
-symplectic pencil; a Newton step refines the result. Every result is verified (relative
-residual; closed-loop stability with a margin that rounding cannot fake) before it is
-returned. A failure raises :class:`minimax_track.DesignError`: an
-:class:`~minimax_track.InputError` naming the modes when (A, B) is not stabilisable or a
-unit-circle mode is missed by the weight, a :class:`~minimax_track.NumericalError`
-otherwise. An ill-conditioned equation (relative condition number above
+symplectic pencil; a Newton step refines the result. When neither solves the equation as
+given (or only with a condition estimate above 1e12) and its states are in units far
+apart, both are tried again on the balanced equation (a state scaling by powers of 2,
+exact, as scipy's ``balanced=True``), verified there and on the equation as given;
+``fallback_reason`` then says so. Modes named in failures are found on the balanced system
+too. Every result is verified (relative residual; closed-loop stability with a margin that
+rounding cannot fake) before it is returned. A failure raises
+:class:`minimax_track.DesignError`: an :class:`~minimax_track.InputError` naming the modes
+when (A, B) is not stabilisable or a unit-circle mode is missed by the weight, a
+:class:`~minimax_track.NumericalError` otherwise. An ill-conditioned equation (relative condition number above
 ``CONDITION_WARNING``) warns with :class:`~minimax_track.IllConditionedWarning`.
 
 The calling conventions are python-control's: ``dare(A, B, Q, R, S, E, stabilizing,
@@ -77,7 +81,9 @@ def solve_dare(A, B, Q, R, S=None, *, method="auto", max_iter=None, tol=None, re
     -------
     DareResult
         ``X`` (n, n), ``method`` (``"doubling"`` or ``"schur"``), ``fallback_reason`` (why
-        the first method was not used, or ``""``), ``iterations``, ``refinement_steps``
+        the first method was not used, or ``""``; "solved with the states rescaled by 2^a ..
+        2^b" when the balanced equation was, whose condition ``condition`` then is),
+        ``iterations``, ``refinement_steps``
         (Newton steps), ``residual`` (relative), ``condition`` (relative condition number
         of the equation, as SLICOT's SB02SD estimates it), ``breakdown_condition`` (largest
         condition estimate of ``I + G_k H_k`` in the doubling), ``closed_loop_radius`` and
