@@ -331,6 +331,35 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
 
 }  // namespace
 
+namespace {
+
+// One method's candidate X for the data (A, B, Q, R, S) (S empty or n x m), not yet refined
+// or verified; throws why it has none. cond_r: R's condition number.
+void candidate(DareMethod method, const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
+               const Mat& S, double cond_r, const DareOptions& opt, DareResult& res) {
+  if (method == DareMethod::kSchur) {
+    res.X = dare_pencil(A, B, Q, R, S).X;
+    res.method = "schur";
+    res.closed_loop_radius = INFINITY;
+    return;
+  }
+  if (!(cond_r < kDoublingMaxCondR * 1e4))
+    throw Error(ErrorCode::kBreakdown, "R is singular to working precision (condition " + fmt(cond_r) + ")");
+  // Remove the cross term: A - B R^-1 S', Q - S R^-1 S'; G = B R^-1 B'.
+  Lu Rlu(R);
+  Mat Ad = A, Qd = Q;
+  if (S.size()) {
+    Ad -= B * Rlu.solve_rhs_transposed(S);
+    Qd -= S * Rlu.solve_rhs_transposed(S);
+    symmetrize(Qd);
+  }
+  Mat G = B.cols() ? Mat(B * Rlu.solve_rhs_transposed(B)) : Mat::Zero(A.rows(), A.rows());
+  symmetrize(G);
+  run_doubling(Ad, G, Qd, opt, res);
+}
+
+}  // namespace
+
 DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
                       const DareOptions& opt) {
   validate(opt);
@@ -360,29 +389,6 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
   auto note = [&](const std::string& why) { reasons += (reasons.empty() ? "" : "; ") + why; };
   if (plan.front() == DareMethod::kSchur && opt.method == DareMethod::kAuto)
     note("R has condition number " + fmt(cond_r) + " (singular or too badly conditioned to invert)");
-  // A method's candidate X for the data (a, b, q, s); throws why it has none.
-  auto candidate = [&](DareMethod method, const Mat& a, const Mat& b, const Mat& q, const Mat& s,
-                       DareResult& res) {
-    if (method == DareMethod::kDoubling) {
-      if (!(cond_r < kDoublingMaxCondR * 1e4))
-        throw Error(ErrorCode::kBreakdown, "R is singular to working precision (condition " + fmt(cond_r) + ")");
-      // Remove the cross term: A - B R^-1 S', Q - S R^-1 S'; G = B R^-1 B'.
-      Lu Rlu(R);
-      Mat Ad = a, Qd = q;
-      if (s.size()) {
-        Ad -= b * Rlu.solve_rhs_transposed(s);
-        Qd -= s * Rlu.solve_rhs_transposed(s);
-        symmetrize(Qd);
-      }
-      Mat G = m ? Mat(b * Rlu.solve_rhs_transposed(b)) : Mat::Zero(n, n);
-      symmetrize(G);
-      run_doubling(Ad, G, Qd, opt, res);
-    } else {
-      res.X = dare_pencil(a, b, q, R, s).X;
-      res.method = "schur";
-      res.closed_loop_radius = INFINITY;
-    }
-  };
   // Each method on the data as given, then, if none succeeded (or the solution's equation is
   // too ill-conditioned to trust, kBalanceCondition) and the states are badly scaled, on the
   // balanced data (riccati/dare_balance.hpp, exact: X = D^-1 X_b D^-1). A candidate is
@@ -409,7 +415,7 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
     for (DareMethod method : plan) {
       DareResult res;
       try {
-        candidate(method, Ab, Bb, Qb, Sb, res);
+        candidate(method, Ab, Bb, Qb, R, Sb, cond_r, opt, res);
       } catch (const Error& e) {
         if (e.code() == ErrorCode::kCancelled || is_input_error(e.code())) throw;
         note(where + (method == DareMethod::kDoubling ? "doubling" : "schur") + ": " + e.what());
