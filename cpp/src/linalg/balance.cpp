@@ -14,6 +14,9 @@ double off_diagonal_norm(const V& v, long i) {
   return std::hypot(v.head(i).stableNorm(), v.tail(v.size() - i - 1).stableNorm());
 }
 
+// LAPACK's dgebal stops at safe_min / eps ~ 2e-292 and its inverse; so does this, just inside.
+constexpr double kMaxScale = 1e290;
+
 }  // namespace
 
 Vec balancing_scales(const Mat& A) {
@@ -27,9 +30,12 @@ Vec balancing_scales(const Mat& A) {
       double r = off_diagonal_norm(Ab.row(i), i);
       if (c == 0.0 || r == 0.0) continue;
       const double before = c + r;
+      // The scale itself stays within kMaxScale over all sweeps (each step was capped, the
+      // product was not: a tridiagonal matrix with 1e150 and 1e-150 off its diagonal drove
+      // it to Inf and the balanced matrix to NaN).
       double f = 1.0;
-      while (c < 0.5 * r && f < 1e150) c *= 2.0, r *= 0.5, f *= 2.0;
-      while (c >= 2.0 * r && f > 1e-150) c *= 0.5, r *= 2.0, f *= 0.5;
+      while (c < 0.5 * r && 2.0 * d(i) * f <= kMaxScale) c *= 2.0, r *= 0.5, f *= 2.0;
+      while (c >= 2.0 * r && 0.5 * d(i) * f >= 1.0 / kMaxScale) c *= 0.5, r *= 2.0, f *= 0.5;
       if (c + r < 0.95 * before) {  // LAPACK's factor: stop on small gains
         d(i) *= f;
         Ab.col(i) *= f;

@@ -88,6 +88,7 @@ CVec eigenvalues(const Mat& A, const char* what) {
   if (A.rows() > 1 && all_finite(A) && badly_scaled(A)) {
     const Vec d = balancing_scales(A);
     Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
+    if (!all_finite(Ab)) Ab.resize(0, 0);  // overflowed: A as it is
   }
   const Mat& S = Ab.size() ? Ab : A;
   Mat T;

@@ -113,40 +113,78 @@ std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const 
 
 namespace {
 
-// The modes found on the balanced system with their w mapped back to A's states (w = scale
-// .* w_b, unit again), kept when ||w^H M|| <= tol ||M|| there too (ModeTests).
-std::vector<Mode> confirmed(std::vector<Mode> modes, const Vec& scale, const Mat& M, double tol) {
-  std::vector<Mode> kept;
-  const double mn = M.size() ? frobenius_norm(M) : 0.0;
-  const CMat unit = mn > 0.0 ? CMat((M / mn).cast<std::complex<double>>()) : CMat();
-  for (Mode& md : modes) {
-    md.vector = md.vector.cwiseProduct(scale);
-    md.vector /= std::max(md.vector.stableNorm(), 1e-300);  // scales reach 1e150
-    md.direction = md.vector.cwiseAbs();
-    if (!(mn > 0.0) || (md.vector.adjoint() * unit).norm() <= tol) kept.push_back(std::move(md));
-  }
-  return kept;
+using Cplx = std::complex<double>;
+
+// The confirmation's tolerance at most: rtol max(1, ||Ab||) is the balanced test's, and an
+// Ab that balancing could not tame (its scales stop at 1e+-150: ||Ab|| = 1e75) made it 1e67,
+// so that every w "confirmed" a mode. A w that B meets at this fraction of ||B|| reaches it.
+constexpr double kMaxConfirmTol = 1e-6;
+
+// Whether w (unit, in A's states) shows the mode mu of (A, M) unreached there:
+// ||w^H M|| <= tol ||M||, and w is a left eigenvector to a componentwise relative residual
+// ||w^H (mu I - A)|| <= tol || |w|^H (|mu| I + |A|) || (unchanged by any diagonal scaling, so
+// graded states do not make every w look like one).
+bool unreached_in(const CVec& w, Cplx mu, const Mat& A, const CMat& unit_m, double tol) {
+  if (unit_m.size() && !((w.adjoint() * unit_m).norm() <= tol)) return false;
+  const CVec r = (w.adjoint() * (mu * CMat::Identity(A.rows(), A.rows()) - A.cast<Cplx>())).adjoint();
+  const Vec size = (w.cwiseAbs().transpose() * A.cwiseAbs()).transpose() + std::abs(mu) * w.cwiseAbs();
+  return r.norm() <= tol * size.norm();
 }
 
 }  // namespace
 
-ModeTests::ModeTests(const Mat& A) : d_(balancing_scales(A)) {
+std::vector<Mode> ModeTests::confirmed(std::vector<Mode> modes, const Mat& At, const Vec& scale,
+                                       const Mat& M, double tol) const {
+  std::vector<Mode> kept;
+  tol = std::min(tol, kMaxConfirmTol);
+  const double mn = M.size() ? frobenius_norm(M) : 0.0;
+  const CMat unit = mn > 0.0 ? CMat((M / mn).cast<Cplx>()) : CMat();
+  for (Mode& md : modes) {
+    md.vector = md.vector.cwiseProduct(scale);
+    md.vector /= std::max(md.vector.stableNorm(), 1e-300);  // scales reach 1e150
+    md.direction = md.vector.cwiseAbs();
+    if (!(mn > 0.0) || (md.vector.adjoint() * unit).norm() <= tol) {
+      kept.push_back(std::move(md));
+      continue;
+    }
+    // Mapped back, w_b's rounding in its small entries is multiplied by up to max(d) /
+    // min(d) ([[0.5, 1e-33], [1, 1.5]] with B = [1; -1]: w_b = (0, 1) for (1e-150, 1), and
+    // w came out as (0, 1) for (1, 1) / sqrt(2)). So the mode is also looked for in A's own
+    // states directly: the null vector of [(mu I - A)^H; (M / ||M||)^H] there.
+    CMat S(At.rows() + M.cols(), At.rows());
+    S << (md.eigenvalue * CMat::Identity(At.rows(), At.rows()) - At.cast<Cplx>()).adjoint(), unit.adjoint();
+    const ComplexSvd d = svd(S, Eigen::ComputeFullV);
+    const CVec w = d.V.col(At.rows() - 1);
+    if (unreached_in(w, md.eigenvalue, At, unit, tol)) {
+      md.vector = w;
+      md.direction = w.cwiseAbs();
+      kept.push_back(std::move(md));
+    }
+  }
+  return kept;
+}
+
+ModeTests::ModeTests(const Mat& A) : d_(balancing_scales(A)), A_(A) {
   Ab_ = d_.cwiseInverse().asDiagonal() * A * d_.asDiagonal();
+  if (!all_finite(Ab_)) {  // overflowed: the tests on A as it is
+    d_.setOnes();
+    Ab_ = A;
+  }
   schur_ = schur_form(Ab_);
 }
 
 std::vector<Mode> ModeTests::unreachable(const Mat& B, double min_modulus, double rtol) const {
   // (Ab, D^-1 B): left null vectors w_b of the balanced pair are D w of A's.
   const Mat Bb = d_.cwiseInverse().asDiagonal() * B;
-  return confirmed(unreachable_modes(Ab_, schur_, Bb, min_modulus, rtol), d_.cwiseInverse(), B,
+  return confirmed(unreachable_modes(Ab_, schur_, Bb, min_modulus, rtol), A_, d_.cwiseInverse(), B,
                    rtol * std::max(1.0, Ab_.norm()));
 }
 
 std::vector<Mode> ModeTests::unobservable(const Mat& C, double min_modulus, double rtol) const {
   // (A', C') balanced: Ab' = D A' D^-1 with inputs D C'; its w_b are D^-1 w of A''s.
   const Mat Ct = d_.asDiagonal() * C.transpose();
-  return confirmed(unreachable_modes(Ab_.transpose(), transposed(schur_), Ct, min_modulus, rtol), d_,
-                   C.transpose(), rtol * std::max(1.0, Ab_.norm()));
+  return confirmed(unreachable_modes(Ab_.transpose(), transposed(schur_), Ct, min_modulus, rtol),
+                   A_.transpose(), d_, C.transpose(), rtol * std::max(1.0, Ab_.norm()));
 }
 
 std::string describe_modes(const std::vector<Mode>& modes, const std::vector<std::string>& names) {

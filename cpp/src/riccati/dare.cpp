@@ -46,6 +46,9 @@ constexpr double kAmbiguity = 100.0;
 // digits) is solved again in balanced coordinates when its states are badly scaled, and the
 // better conditioned of the two is returned.
 constexpr double kBalanceCondition = 1e12;
+// ... provided its balancing scales span at least this factor (of 200 well-scaled Gaussian
+// systems, 31 had scales of 1/2 or 2, for which the second solve would be the first again).
+constexpr double kBalanceSpread = 16.0;
 // Newton steps at most (each at least halves the residual when accepted).
 constexpr int kMaxRefinements = 3;
 
@@ -402,7 +405,7 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
     Mat Ab = A, Bb = B, Qb = Q, Sb = Sx;
     if (pass == 1) {
       scales = dare_balancing_scales(A, B, Q, R, Sx);
-      if (scales.maxCoeff() == 1.0 && scales.minCoeff() == 1.0) break;  // balanced already
+      if (scales.maxCoeff() < kBalanceSpread * scales.minCoeff()) break;  // scaled well enough
       const auto D = scales.asDiagonal();
       const auto Di = scales.cwiseInverse().asDiagonal();
       Ab = Di * A * D;
@@ -440,7 +443,9 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
                " > " + fmt(opt.residual_tol));
           continue;
         }
-        if (as_given && !(res.condition < as_given->condition)) break;
+        if (as_given && !(res.stabilizing >= as_given->stabilizing && res.condition > 0.0 &&
+                          res.condition < as_given->condition))
+          break;
         res.residual = ev.residual;
         res.gain = ev.K;
         note("solved with the states rescaled by 2^" + std::to_string(std::ilogb(scales.minCoeff())) +

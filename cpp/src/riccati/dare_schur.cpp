@@ -47,11 +47,12 @@ PencilSolution dare_pencil(const Mat& A, const Mat& B, const Mat& Q, const Mat& 
       throw Error(ErrorCode::kAssumption,
                   "[B; -S; R] has rank " + std::to_string(rank_qr.rank()) + " < m = " + std::to_string(m) +
                       ": R + B'XB is singular for every X, the DARE has no solution");
-    // The compression needs the range of the stack itself (the pencil's columns), scaled as
-    // a whole (exact, the range does not change).
+    // The compression needs the range of the stack itself (the pencil's columns), each
+    // column scaled by a power of 2 (exact; the range does not change, where scaling rows
+    // would change it): R = diag(1, 1e-30) beside B = [1 0] failed as one scale.
     Mat Z(2 * n + m, m);
     Z << B, Sm, R;
-    scale_by_power_of_two(Z, -magnitude_exponent(Z));
+    for (long j = 0; j < m; ++j) Z.col(j) = unit(Z.col(j));
     Eigen::ColPivHouseholderQR<Mat> qr(Z);
     Cc = Mat(qr.householderQ()).rightCols(2 * n);
   }

@@ -104,5 +104,32 @@ MT_TEST_MAIN {
       if (match) CHECK((md.direction - match->direction).norm() <= 1e-6);
     }
   }
+  // ModeTests (the PBH tests on the balanced A, each mode confirmed in A's own states).
+  // [[0.5, e], [1, 1.5]] with B = [1; -1]: lambda = 1.5 is unreached to about e, and named for
+  // every e down to the smallest subnormal (the w of the balanced system, mapped back, was
+  // (0, 1) for (1, 1) / sqrt(2), and the mode was dropped below e = 1e-33); its dual with C.
+  for (double e : {1e-20, 1e-33, 1e-100, 1e-300, 4.9e-324}) {
+    Mat A(2, 2);
+    A << 0.5, e, 1.0, 1.5;
+    Mat B(2, 1);
+    B << 1.0, -1.0;
+    const auto modes = mt::ModeTests(A).unreachable(B, 0.999, 1e-8);
+    CHECK(modes.size() == 1 && std::abs(modes[0].eigenvalue - 1.5) <= 1e-12);
+    const auto dual = mt::ModeTests(A.transpose()).unobservable(B.transpose(), 0.999, 1e-8);
+    CHECK(dual.size() == 1 && std::abs(dual[0].eigenvalue - 1.5) <= 1e-12);
+  }
+  // A chain x1 <- x2 <- ... <- x5 <- u with gains 1e150 (and 1e-150 back): reachable. Its
+  // balancing stops at scales of 1e+-290, and the balanced test, with a tolerance relative to
+  // that still graded ||Ab|| (1e75), "confirmed" three modes; a confirmation now needs B to
+  // miss w by 1e-6 of ||B|| at least.
+  {
+    const long n = 5;
+    Mat A = Mat::Zero(n, n);
+    for (long i = 0; i + 1 < n; ++i) A(i, i + 1) = 1e150, A(i + 1, i) = 1e-150;
+    A(0, 0) = 1.2;
+    Mat B = Mat::Zero(n, 1);
+    B(n - 1, 0) = 1.0;
+    CHECK(mt::ModeTests(A).unreachable(B, 0.999, 1e-8).empty());
+  }
   return mt_test::report();
 }

@@ -10,7 +10,8 @@
 
 namespace mt {
 
-/// The scales d (n): D = diag(d). Preconditions: A square and finite.
+/// The scales d (n), each within 1e+-290: D = diag(d). D^-1 A D can still overflow when A's
+/// entries are extreme; callers check it. Preconditions: A square and finite.
 Vec balancing_scales(const Mat& A);
 
 }  // namespace mt

@@ -46,10 +46,12 @@ std::vector<Mode> unreachable_modes(const Mat& A, const SchurForm& schur, const 
 /// first, Ab = D^-1 A D (linalg/balance.hpp: powers of 2, exact), and Ab's complex Schur form
 /// made once: its eigenvalues are accurate to ||Ab||, where an A graded over 1e+-50 gave
 /// eigenvalues of 1e12-1e46 for a radius of 0.5 unbalanced. A mode found on the balanced
-/// system is kept only if its unit w, mapped back to A's states, also passes the test there
-/// (||w^H M|| <= rtol max(1, ||Ab||) ||M||): D grades M too, and a B of full rank graded by
-/// D^-1 left modes along its small rows looking unreached (46 of 400 graded systems with a
-/// Gaussian B). A mode named is a claim about the caller's data, so it must hold in both.
+/// system is kept only if the test also holds in A's states (||w^H M|| <= rtol max(1,
+/// ||Ab||) ||M||) for its w mapped back there or for the null vector found there directly
+/// (w then a left eigenvector to that componentwise relative residual): D grades M too, and
+/// a B of full rank graded by D^-1 left modes along its small rows looking unreached (46 of
+/// 400 graded systems with a Gaussian B). A mode named is a claim about the caller's data,
+/// so it must hold in both.
 class ModeTests {
  public:
   /// Preconditions: A square and finite. Throws kBreakdown when the Schur form fails.
@@ -62,8 +64,12 @@ class ModeTests {
   std::vector<Mode> unobservable(const Mat& C, double min_modulus, double rtol) const;
 
  private:
+  // The modes found on the balanced system, mapped back (w = scale .* w_b) and kept when the
+  // test holds in A's own states (At: A or A') for that w or for the null vector found there.
+  std::vector<Mode> confirmed(std::vector<Mode> modes, const Mat& At, const Vec& scale,
+                              const Mat& M, double tol) const;
   Vec d_;
-  Mat Ab_;
+  Mat A_, Ab_;
   SchurForm schur_;
 };
 

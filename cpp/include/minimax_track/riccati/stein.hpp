@@ -31,7 +31,8 @@ class SteinSolver {
   /// i, j (true when S is stable). Throws kBreakdown when the Schur form fails, or (unless
   /// allow_singular, for callers that only want the eigenvalues then) when the equation is
   /// singular to working precision. With SteinBasis::kSchurOnly, solve, solve_adjoint,
-  /// to_schur, to_original and schur_vectors throw kInvalidOption (there is no U).
+  /// solve_symmetric, to_schur, to_original and schur_vectors throw kInvalidOption (there
+  /// is no U; of an empty S, the three solves return empty matrices).
   explicit SteinSolver(const Mat& S, bool allow_singular = false,
                        SteinBasis basis = SteinBasis::kOriginal);
   /// False when the equation is singular to working precision (solve would divide by ~0).
