@@ -1,17 +1,29 @@
 #include "minimax_track/linalg/balance.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mt {
 
 namespace {
 
+// ||v||_2 without over- or underflow: Eigen's norm() (which squares) where that is safe,
+// stableNorm() (several times dearer) where it is not.
+template <class V>
+double safe_norm(const V& v) {
+  const double x = v.norm();
+  return std::isfinite(x) && x > 1e-140 ? x : v.stableNorm();
+}
+
 // The 2-norm of v without its entry i, summed apart (not ||v||^2 - v_i^2: beside a diagonal
 // entry of 0.1 an off-diagonal part of 1e-76 cancelled to 0 and the state was never scaled)
-// and without over- or underflow (stableNorm).
+// and without over- or underflow. (stableNorm and hypot throughout were half of
+// eigenvalues() at n = 14 for a badly scaled matrix.)
 template <class V>
 double off_diagonal_norm(const V& v, long i) {
-  return std::hypot(v.head(i).stableNorm(), v.tail(v.size() - i - 1).stableNorm());
+  const double a = safe_norm(v.head(i)), b = safe_norm(v.tail(v.size() - i - 1));
+  const double big = std::max(a, b);
+  return big < 1e150 && big > 1e-150 ? std::sqrt(a * a + b * b) : std::hypot(a, b);
 }
 
 // LAPACK's dgebal stops at safe_min / eps ~ 2e-292 and its inverse; so does this, just inside.
