@@ -225,7 +225,7 @@ MT_TEST_MAIN {
       mt::DareResult r;
       try {
         r = mt::solve_dare(A, B, Mat::Identity(n, n), Mat::Identity(m, m), Mat(), mt::DareOptions());
-      } catch (const mt::Error& e) {
+      } catch (const mt::Error&) {
         CHECK(false);  // no stabilising solution found
         continue;
       }
