@@ -243,6 +243,23 @@ def test_states_in_units_far_apart_are_solved(seed):
     assert np.allclose(np.sort_complex(np.linalg.eigvals(A0 - B0 @ K0)), np.sort_complex(L), atol=1e-8)
 
 
+@pytest.mark.parametrize("a, b, q, r", [(0.5, 7e97, 1e-71, 1e-145), (-0.999, 2e140, 1e-56, 1e-103)])
+def test_weights_far_from_the_input_map_are_solved(a, b, q, r):
+    # One state: G = b^2 / r overflows (or underflows beside q), so the doubling breaks down
+    # and the Cayley transform is singular; the balanced equation scales the state alike
+    # (x = 2^k x_b) and brings G and Q together. Checked by the componentwise residual
+    # (1e-10; measured at rounding) and the closed loop.
+    A, B, Q, R = (np.array([[v]]) for v in (a, b, q, r))
+    res = mt.solve_dare(A, B, Q, R)
+    X = res.X[0, 0]
+    k = b * X * a / (r + b * X * b)
+    resid = a * X * a - X - a * X * b * k + q
+    size = abs(a * X * a) + abs(X) + abs(a * X * b * k) + abs(q)
+    assert abs(resid) <= 1e-10 * size
+    assert abs(a - b * k) < 1 and res.stabilizing
+    assert "rescaled" in res.fallback_reason
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_filter_in_states_far_apart_is_solved(seed):
     # The dual: a Gaussian (A0, C0) in states x = g x0, g over 1e-8 .. 1e8. Before, 96 of

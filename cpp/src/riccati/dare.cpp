@@ -46,8 +46,11 @@ constexpr double kAmbiguity = 100.0;
 // digits) is solved again in balanced coordinates when its states are badly scaled, and the
 // better conditioned of the two is returned.
 constexpr double kBalanceCondition = 1e12;
-// ... provided its balancing scales span at least this factor (of 200 well-scaled Gaussian
-// systems, 31 had scales of 1/2 or 2, for which the second solve would be the first again).
+// ... provided some of its balancing scales lie beyond this factor either way (of 200
+// well-scaled Gaussian systems, 31 had scales of 1/2 or 2, for which the second solve would
+// be the first again). Scales all alike count too: with n = 1, B = 7e97, R = 1e-145 and
+// Q = 1e-71, G = B R^-1 B' overflows, and x = 2^k x_b brings G and Q together. (Scaling the
+// inputs as well, by the balancing's input scales, solved no more of the fuzz's cases.)
 constexpr double kBalanceSpread = 16.0;
 // Newton steps at most (each at least halves the residual when accepted).
 constexpr int kMaxRefinements = 3;
@@ -405,7 +408,8 @@ DareResult solve_dare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
     Mat Ab = A, Bb = B, Qb = Q, Sb = Sx;
     if (pass == 1) {
       scales = dare_balancing_scales(A, B, Q, R, Sx);
-      if (scales.maxCoeff() < kBalanceSpread * scales.minCoeff()) break;  // scaled well enough
+      if (scales.maxCoeff() <= kBalanceSpread && scales.minCoeff() >= 1.0 / kBalanceSpread)
+        break;  // scaled well enough
       const auto D = scales.asDiagonal();
       const auto Di = scales.cwiseInverse().asDiagonal();
       Ab = Di * A * D;
