@@ -417,3 +417,26 @@ def test_l2_gain_meets_gamma_where_the_hessian_binds():
     assert D.report["l2_gain"]["value"] == pytest.approx(D.gamma, rel=1e-6)
     D2 = design_quadrotor(gamma=2 * D.gamma)
     assert D.gamma * (1 - 1e-6) <= D2.report["l2_gain"]["value"] <= D2.gamma * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("seed", [1, 3, 5, 15])
+def test_plant_in_states_far_apart_is_designed(seed):
+    # A random plant (as benchmarks/bench_design.py's random_case, n = 8) in states up to 1e8
+    # apart (x = g x0, g over 1e-4 .. 1e4). Its step 4 and 6 checks refused it: I - phi, I + P M
+    # and I - T had 1-norm condition estimates of 1e12-1e14 as given, of 6-1200 balanced (an
+    # exact similarity, so the same singularity; phi's eigenvalues 0.07 and more from 1). They
+    # now take the smaller. The design is verified as always.
+    rng = np.random.default_rng(seed)
+    n, m, nd, r = 8, 2, 2, 2
+    A = rng.standard_normal((n, n)); A *= 1.05 / max(abs(np.linalg.eigvals(A)))
+    B, G = rng.standard_normal((n, m)), rng.standard_normal((n, nd))
+    Cr = rng.standard_normal((r, n))
+    H = 0.1 * rng.standard_normal((n, nd))
+    w = mt.Weights(Ru=np.eye(m), Rd=np.eye(2 * nd), Q2=10.0 * np.eye(r), Qw=1e-2 * np.eye(nd),
+                   Qv=1e-3 * np.eye(n))
+    g = 10.0 ** np.random.default_rng(seed).uniform(-4, 4, n)
+    plant = mt.Plant(g[:, None] * A / g, g[:, None] * B, g[:, None] * G, Cr / g, np.eye(n) / g, H,
+                     np.eye(n))
+    D = mt.design(plant, w)
+    assert np.isfinite(D.gamma)
+    assert D.report["cond_I_minus_phi"]["value"] < 1e12

@@ -6,6 +6,7 @@
 #include "minimax_track/design/gamma_search.hpp"
 #include "minimax_track/design/result.hpp"
 #include "minimax_track/design/step_error.hpp"
+#include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/cancel.hpp"
 #include "minimax_track/linalg/decompositions.hpp"
 #include "minimax_track/linalg/error.hpp"
@@ -232,8 +233,9 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   choose_gamma(pl, w, opt, lq, D);
 
   Mat IPM = In + D.P * D.M;
-  double c_ipm = condition_estimate(IPM);
-  D.add(CheckName::kCondIPlusPM, c_ipm, tol.cond, c_ipm < tol.cond, "1-norm condition estimate of I + P M");
+  double c_ipm = balanced_condition_estimate(IPM);
+  D.add(CheckName::kCondIPlusPM, c_ipm, tol.cond, c_ipm < tol.cond,
+        "1-norm condition estimate of I + P M, balanced (in any units of the states)");
   if (!(c_ipm < tol.cond))
     throw Error(ErrorCode::kBreakdown, "I + P M is singular: condition number " + fmt(c_ipm));
   D.M2 = Lu(IPM).solve(In);
@@ -244,9 +246,9 @@ void step5_minimax_tracker(const Plant& pl, const Weights& w, const DesignOption
   Mat Z(2 * n, 2 * n);
   Z << In, -D.T, D.T, In - 2.0 * D.T;
   Mat ImT = In - D.T;
-  double c_imt = condition_estimate(ImT);
+  double c_imt = balanced_condition_estimate(ImT);
   D.add(CheckName::kCondIMinusT, c_imt, tol.cond, c_imt < tol.cond,
-        "1-norm condition estimate of I - T (Z of (15) is invertible iff I - T is)");
+        "1-norm condition estimate of I - T, balanced (Z of (15) is invertible iff I - T is)");
   if (!(c_imt < tol.cond))
     throw Error(ErrorCode::kAssumption, "Z of (15) is singular: I - T has condition number " +
                                             fmt(c_imt) + " (T = phi' (I + P M)^-1 has an eigenvalue near 1)");

@@ -1,6 +1,7 @@
 #include "minimax_track/design/steady_state.hpp"
 
 #include "minimax_track/design/assumptions.hpp"
+#include "minimax_track/linalg/balance.hpp"
 #include "minimax_track/linalg/error.hpp"
 #include "minimax_track/linalg/factorizations.hpp"
 
@@ -8,9 +9,9 @@ namespace mt {
 
 void step4_steady_state(const Plant& pl, const Tolerances& tol, Design& D) {
   Mat ImP = Mat::Identity(pl.n(), pl.n()) - D.phi;
-  double c_imp = condition_estimate(ImP);
+  double c_imp = balanced_condition_estimate(ImP);
   D.add(CheckName::kCondIMinusPhi, c_imp, tol.cond, c_imp < tol.cond,
-        "1-norm condition estimate of I - phi");
+        "1-norm condition estimate of I - phi, balanced (in any units of the states)");
   if (!(c_imp < tol.cond))
     throw Error(ErrorCode::kAssumption, "I - phi is singular: condition number " + fmt(c_imp));
   D.F = pl.Cr * Lu(ImP).solve(pl.B);

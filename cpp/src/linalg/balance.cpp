@@ -60,4 +60,12 @@ Vec balancing_scales(const Mat& A) {
   return d;
 }
 
+double balanced_condition_estimate(const Mat& M) {
+  const double given = condition_estimate(M);
+  const Vec d = balancing_scales(M);
+  if (d.isOnes()) return given;
+  const Mat Mb = d.cwiseInverse().asDiagonal() * M * d.asDiagonal();
+  return all_finite(Mb) ? std::min(given, condition_estimate(Mb)) : given;
+}
+
 }  // namespace mt

@@ -14,4 +14,12 @@ namespace mt {
 /// entries are extreme; callers check it. Preconditions: A square and finite.
 Vec balancing_scales(const Mat& A);
 
+/// The smaller of the 1-norm condition estimates (linalg.hpp's condition_estimate) of M and
+/// of D^-1 M D, D = diag(balancing_scales(M)): whether M is singular to working precision
+/// whatever the units of its states (singularity is a similarity invariant; balancing can
+/// also raise the estimate by a small factor, hence the smaller). I - phi of a plant in states
+/// 1e8 apart had 1e14 as given and 100 balanced, its eigenvalues 0.07 and more from 1; the
+/// quadrotor's I + P M 3.3e6 and 7.4. Preconditions: M square and finite.
+double balanced_condition_estimate(const Mat& M);
+
 }  // namespace mt
