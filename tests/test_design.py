@@ -419,13 +419,15 @@ def test_l2_gain_meets_gamma_where_the_hessian_binds():
     assert D.gamma * (1 - 1e-6) <= D2.report["l2_gain"]["value"] <= D2.gamma * (1 + 1e-6)
 
 
-@pytest.mark.parametrize("seed", [1, 3, 5, 15])
+@pytest.mark.parametrize("seed", [1, 3, 5, 15, 0, 4, 7, 13])
 def test_plant_in_states_far_apart_is_designed(seed):
     # A random plant (as benchmarks/bench_design.py's random_case, n = 8) in states up to 1e8
-    # apart (x = g x0, g over 1e-4 .. 1e4). Its step 4 and 6 checks refused it: I - phi, I + P M
-    # and I - T had 1-norm condition estimates of 1e12-1e14 as given, of 6-1200 balanced (an
-    # exact similarity, so the same singularity; phi's eigenvalues 0.07 and more from 1). They
-    # now take the smaller. The design is verified as always.
+    # apart (x = g x0, g over 1e-4 .. 1e4). Seeds 1, 3, 5, 15: the step 4 and 6 checks refused
+    # it, I - phi, I + P M and I - T having 1-norm condition estimates of 1e12-1e14 as given,
+    # of 6-1200 balanced (an exact similarity, so the same singularity; phi's eigenvalues 0.07
+    # and more from 1); they now take the smaller. Seeds 0, 4, 7, 13: every gamma trial's MDARE
+    # broke down (cond(I + G_k H_k) = 2e16), "no feasible gamma"; a breakdown is now retried in
+    # balanced states (solve_dare_sda_rescaled). The design is verified as always.
     rng = np.random.default_rng(seed)
     n, m, nd, r = 8, 2, 2, 2
     A = rng.standard_normal((n, n)); A *= 1.05 / max(abs(np.linalg.eigvals(A)))

@@ -157,7 +157,12 @@ LqTracker solve_lq_tracker(const Mat& phi, const Mat& B, const Mat& Bd, const Ma
                            const Mat& Ru, const Mat& Rd, const DareOptions& opt) {
   LqTracker lq;
   try {
-    lq.dare = solve_dare_sda(phi, minimax_M(B, Bd, Ru, Rd, INFINITY), Q, opt);
+    Vec scales;  // rescaled on a breakdown (a plant in states far apart): X mapped back
+    lq.dare = solve_dare_sda_rescaled(phi, minimax_M(B, Bd, Ru, Rd, INFINITY), Q, opt, scales);
+    if (scales.size()) {
+      const auto Di = scales.cwiseInverse().asDiagonal();
+      lq.dare.X = Di * lq.dare.X * Di;
+    }
   } catch (const Error& e) {
     if (e.code() == ErrorCode::kCancelled) throw;
     lq.error = std::current_exception();

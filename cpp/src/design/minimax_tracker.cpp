@@ -51,8 +51,14 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   // Riccati steps) still converge for closed-loop radii up to about 1 - 1e-8.
   dopt.max_iter = std::min(dopt.max_iter, 32);
   DareResult sol;
+  // Empty: the trial in phi's own states. Else the MDARE broke down there and was solved in
+  // balanced ones, x = D x_b (solve_dare_sda_rescaled): a plant in states 1e8 apart had
+  // cond(I + G_k H_k) = 2e16, and every trial was "infeasible". The checks below then run in
+  // those states too (P's eigenvalues, phi2's certificate); the Hessian is the same there.
+  // No trial of the quadrotor or of 160 random plants breaks down, so none of theirs changes.
+  Vec scales;
   try {
-    sol = solve_dare_sda(phi, M, Q, dopt);
+    sol = solve_dare_sda_rescaled(phi, M, Q, dopt, scales);
   } catch (const DoublingStalled& e) {
     t.stopped_early = true;  // a heuristic's verdict: the search re-checks it when it matters
     return fail(GammaFailure::kMdare, NAN, e.what());
@@ -60,7 +66,15 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
     if (e.code() == ErrorCode::kCancelled) throw;
     return fail(GammaFailure::kMdare, NAN, e.what());
   }
-  const Mat& P = sol.X;
+  const bool balanced = scales.size() > 0;
+  const Vec d = balanced ? scales : Vec(Vec::Ones(n)), dinv = d.cwiseInverse();
+  const auto D = d.asDiagonal();
+  const auto Di = dinv.asDiagonal();
+  // In the states the MDARE was solved in: P, phi, B, Bd, M (D = I when as given).
+  const Mat& Pw = sol.X;
+  const Mat phiw = balanced ? Mat(Di * phi * D) : phi, Bw = balanced ? Mat(Di * B) : B;
+  const Mat Bdw = balanced ? Mat(Di * Bd) : Bd, Mw = balanced ? Mat(Di * M * Di) : M;
+  const Mat P = balanced ? Mat(Di * Pw * Di) : Pw;  // in phi's states
   t.doublings = sol.iterations;
   // The margins the search interpolates (GammaTrial::margins), each > 0 where it holds.
   auto set_margin = [&](GammaFailure c, double m) { t.margins[int(c) - 1] = m; };
@@ -71,18 +85,18 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
                 "MDARE solution not stabilising with a rounding margin: rho((I + M P)^-1 phi) = " +
                     fmt(sol.closed_loop_radius));
   // (2) P >= 0
-  double pmin = min_eig_relative(P);
+  double pmin = min_eig_relative(Pw);
   set_margin(GammaFailure::kPsd, pmin + opt.tol.solution_psd);
   if (!(pmin >= -opt.tol.solution_psd))
     return fail(GammaFailure::kPsd, pmin,
                 "P not positive semidefinite: lambda_min/|lambda|_max = " + fmt(pmin));
   // (3) the disturbance player's Hessian gamma^2 Rd - Bd' P Bd > 0 (ERRATA N3)
-  double hmin = hessian_min_eig(P, Bd, Rd, gamma);
+  double hmin = hessian_min_eig(Pw, Bdw, Rd, gamma);
   // As a ratio of gamma^2 (not hmin, which flattens far above the root): nearly linear in
   // gamma near the smallest gamma on the quadrotor and on random plants, so secant steps
   // converge fast.
   // (lambda_max <= 0: the Hessian is definite at every gamma, an infinite margin).
-  const double lam = hessian_gamma_sq(P, Bd, Rd);
+  const double lam = hessian_gamma_sq(Pw, Bdw, Rd);
   set_margin(GammaFailure::kHessian, lam > 0.0 ? gamma * gamma / lam - 1.0 : INFINITY);
   if (!(hmin > opt.tol.definite))
     return fail(GammaFailure::kHessian, hmin,
@@ -92,11 +106,12 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   // fake (as (1)): a Lyapunov certificate, by Smith's doubling when that suffices (then the
   // radius is its upper bound from the powers, no eigenvalue problem: 10 us instead of 14
   // at n = 14 in every trial).
-  Mat W = Mat::Identity(n, n) + M * P;
-  Mat Kx2 = Cholesky(Ru).solve(B.transpose() * P * Lu(W).solve(phi));
+  Mat W = Mat::Identity(n, n) + Mw * Pw;
+  Mat Kx2 = Cholesky(Ru).solve(Bw.transpose() * Pw * Lu(W).solve(phiw));  // x_b's gain
   StabilityCheck phi2;
   try {
-    phi2 = check_stable(phi - B * Kx2);
+    phi2 = check_stable(phiw - Bw * Kx2);
+    if (balanced) Kx2 = Kx2 * Di;  // the gain of phi's states
   } catch (const Error& e) {  // no Schur form (or not finite): the trial fails, the search goes on
     if (e.code() == ErrorCode::kCancelled) throw;
     return fail(GammaFailure::kPhi2Stable, INFINITY, std::string("phi - B Kx2: ") + e.what());

@@ -337,6 +337,30 @@ bool finish(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S
 
 }  // namespace
 
+DareResult solve_dare_sda_rescaled(const Mat& A, const Mat& G, const Mat& H, const DareOptions& opt,
+                                   Vec& scales) {
+  scales.resize(0);
+  try {
+    return solve_dare_sda(A, G, H, opt);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::kBreakdown) throw;
+    const Vec d = sda_balancing_scales(A, G, H);
+    if (d.isOnes()) throw;
+    const auto D = d.asDiagonal();
+    const auto Di = d.cwiseInverse().asDiagonal();
+    try {
+      DareResult r = solve_dare_sda(Di * A * D, Di * G * Di, D * H * D, opt);
+      scales = d;
+      return r;
+    } catch (const DoublingStalled& e2) {
+      throw DoublingStalled(e2.code(), std::string(e.what()) + "; balanced: " + e2.what());
+    } catch (const Error& e2) {
+      if (e2.code() == ErrorCode::kCancelled) throw;
+      throw Error(e2.code(), std::string(e.what()) + "; balanced: " + e2.what());
+    }
+  }
+}
+
 namespace {
 
 // One method's candidate X for the data (A, B, Q, R, S) (S empty or n x m), not yet refined

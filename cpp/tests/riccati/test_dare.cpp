@@ -241,6 +241,31 @@ MT_TEST_MAIN {
       CHECK(mt::spectral_radius(A0 - B0 * K0) < 1.0);
     }
     CHECK(rescaled >= 6);  // most of them need the balancing (measured: all 12)
+    // The doubling's own form (the gamma search's trials): a breakdown as given, and
+    // solve_dare_sda_rescaled's balanced solve, mapped back, with the same checks.
+    const long n = 6, m = 2;
+    const Mat A0 = mt_test::random_stable(n, gen, 1.05), B0 = mt_test::gaussian(n, m, gen);
+    mt::Vec g(n);
+    for (long i = 0; i < n; ++i) g(i) = std::pow(10.0, -6.0 + 12.0 * double(i) / double(n - 1));
+    const Mat A = g.asDiagonal() * A0 * g.cwiseInverse().asDiagonal(), B = g.asDiagonal() * B0;
+    const Mat G = B * B.transpose(), H = Mat::Identity(n, n);
+    bool broke = false;
+    try {
+      mt::solve_dare_sda(A, G, H);
+    } catch (const mt::Error& e) {
+      broke = e.code() == mt::ErrorCode::kBreakdown;
+    }
+    CHECK(broke);
+    mt::Vec scales;
+    const mt::DareResult r = mt::solve_dare_sda_rescaled(A, G, H, mt::DareOptions(), scales);
+    CHECK(scales.size() == n && r.stabilizing);
+    const Mat X = scales.cwiseInverse().asDiagonal() * r.X * scales.cwiseInverse().asDiagonal();
+    const Mat X0 = g.asDiagonal() * X * g.asDiagonal(), Q0 = g.cwiseAbs2().asDiagonal();
+    const Mat W = (Mat::Identity(m, m) + B0.transpose() * X0 * B0).inverse(), AXB = A0.transpose() * X0 * B0;
+    const Mat res = A0.transpose() * X0 * A0 - X0 - AXB * W * AXB.transpose() + Q0;
+    const Mat size = A0.cwiseAbs().transpose() * X0.cwiseAbs() * A0.cwiseAbs() + X0.cwiseAbs() +
+                     AXB.cwiseAbs() * W.cwiseAbs() * AXB.cwiseAbs().transpose() + Q0.cwiseAbs();
+    CHECK(res.cwiseAbs().cwiseQuotient(size).maxCoeff() <= 1e-10);
   }
   // The Schur method's rank test of [B; -S; R] at large scales: squared column norms of
   // R = 1e200 overflowed and a full-rank [B; R] came out as rank 0 ("R + B'XB is singular for

@@ -117,6 +117,15 @@ class SdaIteration {
 /// when the residual or the stability check fails.
 DareResult solve_dare_sda(const Mat& A, const Mat& G, const Mat& H, const DareOptions& opt = {});
 
+/// solve_dare_sda, and on its breakdown (kBreakdown) the same on the balanced equation
+/// (riccati/dare_balance.hpp's sda_balancing_scales: A_b = D^-1 A D, G_b = D^-1 G D^-1,
+/// H_b = D H D), whose I + G_k H_k can be far better conditioned: a plant in states 1e8
+/// apart had 2e16 as given. `scales` is then d (D = diag(d)) and the result is the balanced
+/// equation's (X_b; X = D^-1 X_b D^-1), else empty. Throws as solve_dare_sda, the balanced
+/// attempt's reason appended.
+DareResult solve_dare_sda_rescaled(const Mat& A, const Mat& G, const Mat& H, const DareOptions& opt,
+                                   Vec& scales);
+
 /// Relative residual of X in X = A'X(I + G X)^-1 A + H.
 double dare_residual(const Mat& A, const Mat& G, const Mat& H, const Mat& X);
 

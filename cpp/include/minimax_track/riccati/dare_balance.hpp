@@ -20,4 +20,9 @@ namespace mt {
 /// Preconditions: the shapes of solve_dare, finite entries.
 Vec dare_balancing_scales(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S);
 
+/// The same for the doubling's form X = A'XA - A'X (I + G X)^-1 G X A + H (G = B R^-1 B'
+/// given, e.g. the MDARE's indefinite M): the pencil [A 0; -H I] - z [I G; 0 A'], and
+/// G_b = D^-1 G D^-1, H_b = D H D. Preconditions: A, G, H n x n and finite.
+Vec sda_balancing_scales(const Mat& A, const Mat& G, const Mat& H);
+
 }  // namespace mt
