@@ -20,6 +20,17 @@ using mt_test::scalar;
 
 namespace {
 double rel(const Mat& a, const Mat& b) { return (a - b).norm() / b.norm(); }
+
+// max_ij |res_ij| / size_ij for X = A'XA - A'XB (I + B'XB)^-1 B'XA + Q (R = I), size the sum of
+// the terms' magnitudes: a relative residual that no diagonal scaling of the states changes.
+double componentwise_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& X) {
+  const long m = B.cols();
+  const Mat W = (Mat::Identity(m, m) + B.transpose() * X * B).inverse(), AXB = A.transpose() * X * B;
+  const Mat res = A.transpose() * X * A - X - AXB * W * AXB.transpose() + Q;
+  const Mat size = A.cwiseAbs().transpose() * X.cwiseAbs() * A.cwiseAbs() + X.cwiseAbs() +
+                   AXB.cwiseAbs() * W.cwiseAbs() * AXB.cwiseAbs().transpose() + Q.cwiseAbs();
+  return res.cwiseAbs().cwiseQuotient(size).maxCoeff();
+}
 }  // namespace
 
 MT_TEST_MAIN {
@@ -232,12 +243,7 @@ MT_TEST_MAIN {
       rescaled += r.fallback_reason.find("solved with the states rescaled") != std::string::npos;
       const Mat X0 = g.asDiagonal() * r.X * g.asDiagonal(), K0 = r.gain * g.asDiagonal();
       const Mat Q0 = g.cwiseAbs2().asDiagonal();
-      const Mat W = (Mat::Identity(m, m) + B0.transpose() * X0 * B0).inverse(), AXB = A0.transpose() * X0 * B0;
-      const Mat res = A0.transpose() * X0 * A0 - X0 - AXB * W * AXB.transpose() + Q0;
-      const Mat size = A0.cwiseAbs().transpose() * X0.cwiseAbs() * A0.cwiseAbs() + X0.cwiseAbs() +
-                       AXB.cwiseAbs() * W.cwiseAbs() * AXB.cwiseAbs().transpose() + Q0.cwiseAbs();
-      const double componentwise = res.cwiseAbs().cwiseQuotient(size).maxCoeff();
-      CHECK(componentwise <= 1e-10);
+      CHECK(componentwise_residual(A0, B0, Q0, X0) <= 1e-10);
       CHECK(mt::spectral_radius(A0 - B0 * K0) < 1.0);
     }
     CHECK(rescaled >= 6);  // most of them need the balancing (measured: all 12)
@@ -261,11 +267,7 @@ MT_TEST_MAIN {
     CHECK(scales.size() == n && r.stabilizing);
     const Mat X = scales.cwiseInverse().asDiagonal() * r.X * scales.cwiseInverse().asDiagonal();
     const Mat X0 = g.asDiagonal() * X * g.asDiagonal(), Q0 = g.cwiseAbs2().asDiagonal();
-    const Mat W = (Mat::Identity(m, m) + B0.transpose() * X0 * B0).inverse(), AXB = A0.transpose() * X0 * B0;
-    const Mat res = A0.transpose() * X0 * A0 - X0 - AXB * W * AXB.transpose() + Q0;
-    const Mat size = A0.cwiseAbs().transpose() * X0.cwiseAbs() * A0.cwiseAbs() + X0.cwiseAbs() +
-                     AXB.cwiseAbs() * W.cwiseAbs() * AXB.cwiseAbs().transpose() + Q0.cwiseAbs();
-    CHECK(res.cwiseAbs().cwiseQuotient(size).maxCoeff() <= 1e-10);
+    CHECK(componentwise_residual(A0, B0, Q0, X0) <= 1e-10);
   }
   // The Schur method's rank test of [B; -S; R] at large scales: squared column norms of
   // R = 1e200 overflowed and a full-rank [B; R] came out as rank 0 ("R + B'XB is singular for
