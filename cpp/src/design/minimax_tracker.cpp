@@ -67,14 +67,22 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
     return fail(GammaFailure::kMdare, NAN, e.what());
   }
   const bool balanced = scales.size() > 0;
-  const Vec d = balanced ? scales : Vec(Vec::Ones(n)), dinv = d.cwiseInverse();
-  const auto D = d.asDiagonal();
-  const auto Di = dinv.asDiagonal();
-  // In the states the MDARE was solved in: P, phi, B, Bd, M (D = I when as given).
+  // phi, B, Bd, M and P in the states the MDARE was solved in (copies only when balanced:
+  // a trial as given works on the caller's matrices), and P in phi's.
+  Mat phib, Bb, Bdb, Mb, Pb;
+  if (balanced) {
+    const auto D = scales.asDiagonal();
+    const auto Di = scales.cwiseInverse().asDiagonal();
+    phib = Di * phi * D;
+    Bb = Di * B;
+    Bdb = Di * Bd;
+    Mb = Di * M * Di;
+    Pb = Di * sol.X * Di;
+  }
   const Mat& Pw = sol.X;
-  const Mat phiw = balanced ? Mat(Di * phi * D) : phi, Bw = balanced ? Mat(Di * B) : B;
-  const Mat Bdw = balanced ? Mat(Di * Bd) : Bd, Mw = balanced ? Mat(Di * M * Di) : M;
-  const Mat P = balanced ? Mat(Di * Pw * Di) : Pw;  // in phi's states
+  const Mat &phiw = balanced ? phib : phi, &Bw = balanced ? Bb : B;
+  const Mat &Bdw = balanced ? Bdb : Bd, &Mw = balanced ? Mb : M;
+  const Mat& P = balanced ? Pb : sol.X;  // in phi's states
   t.doublings = sol.iterations;
   // The margins the search interpolates (GammaTrial::margins), each > 0 where it holds.
   auto set_margin = [&](GammaFailure c, double m) { t.margins[int(c) - 1] = m; };
@@ -111,7 +119,7 @@ GammaTrial evaluate_gamma(const Mat& phi, const Mat& B, const Mat& Bd, const Mat
   StabilityCheck phi2;
   try {
     phi2 = check_stable(phiw - Bw * Kx2);
-    if (balanced) Kx2 = Kx2 * Di;  // the gain of phi's states
+    if (balanced) Kx2 = Kx2 * scales.cwiseInverse().asDiagonal();  // the gain of phi's states
   } catch (const Error& e) {  // no Schur form (or not finite): the trial fails, the search goes on
     if (e.code() == ErrorCode::kCancelled) throw;
     return fail(GammaFailure::kPhi2Stable, INFINITY, std::string("phi - B Kx2: ") + e.what());

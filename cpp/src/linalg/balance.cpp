@@ -7,21 +7,13 @@ namespace mt {
 
 namespace {
 
-// ||v||_2 without over- or underflow: Eigen's norm() (which squares) where that is safe,
-// stableNorm() (several times dearer) where it is not.
-template <class V>
-double safe_norm(const V& v) {
-  const double x = v.norm();
-  return std::isfinite(x) && x > 1e-140 ? x : v.stableNorm();
-}
-
 // The 2-norm of v without its entry i, summed apart (not ||v||^2 - v_i^2: beside a diagonal
 // entry of 0.1 an off-diagonal part of 1e-76 cancelled to 0 and the state was never scaled)
 // and without over- or underflow. (stableNorm and hypot throughout were half of
 // eigenvalues() at n = 14 for a badly scaled matrix.)
 template <class V>
 double off_diagonal_norm(const V& v, long i) {
-  const double a = safe_norm(v.head(i)), b = safe_norm(v.tail(v.size() - i - 1));
+  const double a = frobenius_norm(v.head(i)), b = frobenius_norm(v.tail(v.size() - i - 1));
   const double big = std::max(a, b);
   return big < 1e150 && big > 1e-150 ? std::sqrt(a * a + b * b) : std::hypot(a, b);
 }
@@ -60,12 +52,19 @@ Vec balancing_scales(const Mat& A) {
   return d;
 }
 
+Mat balanced(const Mat& A, Vec& d) {
+  d = balancing_scales(A);
+  Mat Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
+  if (all_finite(Ab)) return Ab;
+  d.setOnes();
+  return A;
+}
+
 double balanced_condition_estimate(const Mat& M) {
   const double given = condition_estimate(M);
-  const Vec d = balancing_scales(M);
-  if (d.isOnes()) return given;
-  const Mat Mb = d.cwiseInverse().asDiagonal() * M * d.asDiagonal();
-  return all_finite(Mb) ? std::min(given, condition_estimate(Mb)) : given;
+  Vec d;
+  const Mat Mb = balanced(M, d);
+  return d.isOnes() ? given : std::min(given, condition_estimate(Mb));
 }
 
 }  // namespace mt

@@ -85,11 +85,8 @@ CVec eigenvalues(const Mat& A, const char* what) {
   // francis_schur's sweeps are about twice as fast as the RealSchur inside EigenSolver at
   // these sizes; EigenSolver stays the fallback.
   Mat Ab;
-  if (A.rows() > 1 && all_finite(A) && badly_scaled(A)) {
-    const Vec d = balancing_scales(A);
-    Ab = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
-    if (!all_finite(Ab)) Ab.resize(0, 0);  // overflowed: A as it is
-  }
+  Vec d;
+  if (A.rows() > 1 && all_finite(A) && badly_scaled(A)) Ab = balanced(A, d);
   const Mat& S = Ab.size() ? Ab : A;
   Mat T;
   if (S.rows() <= kFrancisMaxSize && francis_schur(S, T, nullptr)) return schur_eigenvalues(T);

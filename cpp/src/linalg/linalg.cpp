@@ -80,13 +80,6 @@ double min_eig_relative(const Mat& A) {
 // ~5 % of a Riccati doubling step at n = 14.
 bool all_finite(const Mat& A) { return std::isfinite(A.sum()) || A.allFinite(); }
 
-// The squares' sum is exact enough when it neither overflowed nor fell to where the entries
-// that matter underflow; stableNorm, a scaled sum, costs several times as much.
-double frobenius_norm(const Mat& M) {
-  const double v = M.norm();
-  return std::isfinite(v) && v > 1e-140 ? v : M.stableNorm();
-}
-
 int magnitude_exponent(const Mat& M) {
   int e = 0;
   if (M.size() > 0) std::frexp(M.cwiseAbs().maxCoeff(), &e);

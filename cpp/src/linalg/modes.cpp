@@ -164,14 +164,7 @@ std::vector<Mode> ModeTests::confirmed(std::vector<Mode> modes, const Mat& At, c
   return kept;
 }
 
-ModeTests::ModeTests(const Mat& A) : d_(balancing_scales(A)), A_(A) {
-  Ab_ = d_.cwiseInverse().asDiagonal() * A * d_.asDiagonal();
-  if (!all_finite(Ab_)) {  // overflowed: the tests on A as it is
-    d_.setOnes();
-    Ab_ = A;
-  }
-  schur_ = schur_form(Ab_);
-}
+ModeTests::ModeTests(const Mat& A) : A_(A), Ab_(balanced(A, d_)), schur_(schur_form(Ab_)) {}
 
 std::vector<Mode> ModeTests::unreachable(const Mat& B, double min_modulus, double rtol) const {
   // (Ab, D^-1 B): left null vectors w_b of the balanced pair are D w of A's.

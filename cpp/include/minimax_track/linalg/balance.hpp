@@ -14,6 +14,11 @@ namespace mt {
 /// entries are extreme; callers check it. Preconditions: A square and finite.
 Vec balancing_scales(const Mat& A);
 
+/// D^-1 A D with D = diag(d), d = balancing_scales(A) (an exact similarity); A itself with d
+/// all ones when D^-1 A D overflows (extreme entries), so that callers work on A as given.
+/// Preconditions: A square and finite.
+Mat balanced(const Mat& A, Vec& d);
+
 /// The smaller of the 1-norm condition estimates (linalg.hpp's condition_estimate) of M and
 /// of D^-1 M D, D = diag(balancing_scales(M)): whether M is singular to working precision
 /// whatever the units of its states (singularity is a similarity invariant; balancing can

@@ -1,6 +1,8 @@
 // Small dense linear-algebra helpers shared by the synthesis steps.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Dense>
 
 namespace mt {
@@ -42,9 +44,14 @@ double min_eig_relative(const Mat& A);
 bool all_finite(const Mat& A);
 
 /// ||M||_F without over- or underflow: Eigen's norm() (which squares the entries: Inf
-/// beyond ~1e154, digits lost below ~1e-154) where that stays in range, else stableNorm().
+/// beyond ~1e154, digits lost below ~1e-154) where that stays in range, else stableNorm()
+/// (a scaled sum, several times dearer). For any dense expression (a column segment, a row).
 /// Preconditions: M finite.
-double frobenius_norm(const Mat& M);
+template <class Derived>
+double frobenius_norm(const Eigen::MatrixBase<Derived>& M) {
+  const double v = M.norm();
+  return std::isfinite(v) && v > 1e-140 ? v : M.stableNorm();
+}
 
 /// The exponent e with max |M_ij| in [2^(e-1), 2^e) (0 for a zero or empty M): M 2^-e has
 /// entries below 1 in magnitude. Preconditions: M finite.
